@@ -1,0 +1,119 @@
+//! One player: handshake, then one reply per server message until the
+//! connection ends (protocol.md §3).
+//!
+//! The loop owns the socket and nothing else: each message is parsed
+//! ([`crate::protocol::parse`]), folded into the player's state and answered
+//! with the action the layers below compute. A malformed message is counted,
+//! logged and answered from the last good state, so a sync-mode server never
+//! waits on us.
+
+use std::time::Instant;
+
+use tracing::{debug, error, info, warn};
+
+use super::brain::Brain;
+use super::connection::{Connection, ConnectionError};
+use crate::protocol::action::{encode_init, encode_scene, encode_syn};
+use crate::protocol::{parse, RobotType};
+
+/// What a player is told on its command line.
+#[derive(Debug, Clone)]
+pub struct PlayerConfig {
+    pub host: String,
+    pub port: u16,
+    pub team: String,
+    pub unum: u8,
+    pub robot_type: RobotType,
+    /// Sync mode: `(syn)` ends every reply.
+    pub sync: bool,
+}
+
+/// Counters of one connection, logged when it ends.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PlayerStats {
+    pub messages: u64,
+    pub parse_errors: u64,
+    pub unknown_predicates: u64,
+    /// Microseconds of think time (parse to encoded reply), summed.
+    pub think_micros: u64,
+    pub max_think_micros: u64,
+}
+
+/// Runs a player until the server goes away. Returns the stats on a clean
+/// close by the server; every other end is an error.
+pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, ConnectionError> {
+    let mut conn = Connection::connect(&config.host, config.port).await?;
+    info!(
+        host = %config.host, port = config.port, team = %config.team,
+        unum = config.unum, robot_type = config.robot_type.id(), sync = config.sync,
+        "connected"
+    );
+    let mut out = String::with_capacity(1024);
+    encode_scene(&mut out, config.robot_type);
+    conn.send(&out).await?;
+    if config.sync {
+        out.clear();
+        encode_syn(&mut out);
+        conn.send(&out).await?;
+    }
+    let mut stats = PlayerStats::default();
+    let mut joined = false;
+    loop {
+        let frame = match conn.receive().await {
+            Ok(f) => f,
+            Err(ConnectionError::Closed) => {
+                info!(?stats, "server closed the connection");
+                return Ok(stats);
+            }
+            Err(e) => {
+                error!(?stats, "{e}");
+                return Err(e);
+            }
+        };
+        let started = Instant::now();
+        stats.messages += 1;
+        out.clear();
+        if stats.messages == 1 {
+            // The init effector exists only once the body does: after the
+            // first server message (protocol.md §3).
+            encode_init(&mut out, config.unum, &config.team);
+        }
+        match parse(&frame) {
+            Ok(perception) => {
+                stats.unknown_predicates += u64::from(perception.unknown_predicates);
+                brain.perceive(&perception);
+            }
+            Err(e) => {
+                stats.parse_errors += 1;
+                let head = String::from_utf8_lossy(&frame[..frame.len().min(80)]);
+                warn!(
+                    parse_errors = stats.parse_errors,
+                    "skipped a malformed server message at {e}: {head:?}"
+                );
+            }
+        }
+        if !joined {
+            if let Some((unum, side)) = brain.identity() {
+                joined = true;
+                info!(unum, ?side, "joined as unum {unum} on the {side:?} side");
+            }
+        }
+        brain.act(&mut out);
+        if config.sync {
+            encode_syn(&mut out);
+        }
+        let micros = started.elapsed().as_micros() as u64;
+        stats.think_micros += micros;
+        stats.max_think_micros = stats.max_think_micros.max(micros);
+        if stats.messages % 500 == 0 {
+            debug!(
+                messages = stats.messages,
+                parse_errors = stats.parse_errors,
+                mean_think_us = stats.think_micros / stats.messages,
+                max_think_us = stats.max_think_micros,
+                "cycle stats"
+            );
+        }
+        conn.send(&out).await?;
+    }
+}

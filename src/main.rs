@@ -1,0 +1,160 @@
+//! The `nao3d` command: a player, and the tools around the team.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use tracing::error;
+
+use nao3d::agent::brain::{BeamFormation, Brain};
+use nao3d::agent::player::{self, PlayerConfig};
+use nao3d::protocol::RobotType;
+use nao3d::skills::stand::StandPose;
+
+#[derive(Parser)]
+#[command(
+    name = "nao3d",
+    version,
+    about = "A RoboCup 3D Simulation League team for rcssserver3d"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Play as one NAO on a server.
+    Player {
+        /// Server host.
+        #[arg(long, default_value = "127.0.0.1")]
+        host: String,
+        /// Server agent port.
+        #[arg(long, default_value_t = 3100)]
+        port: u16,
+        /// Team name (at most 15 characters of letters, digits, '_' or '-').
+        #[arg(long, default_value = "nao3d")]
+        team: String,
+        /// Uniform number, 1..=11 (1 is the goalie).
+        #[arg(long, value_parser = clap::value_parser!(u8).range(1..=11))]
+        unum: u8,
+        /// Robot type, 0..=4.
+        #[arg(long = "type", value_parser = clap::value_parser!(u8).range(0..=4), default_value_t = 0)]
+        robot_type: u8,
+        /// Sync mode: end every reply with (syn) (for trials and benches).
+        #[arg(long)]
+        sync: bool,
+        /// Folder with the data files (params/, formations/, motions/).
+        #[arg(long, default_value = ".")]
+        data: PathBuf,
+    },
+    /// Feed DIR/server.sexp through protocol and world; one JSON line a message.
+    Replay {
+        /// A recording folder with server.sexp.
+        dir: PathBuf,
+    },
+}
+
+fn init_logging() {
+    use tracing_subscriber::EnvFilter;
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(false)
+        .init();
+}
+
+fn valid_team_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 15
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+fn main() -> ExitCode {
+    init_logging();
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Player {
+            host,
+            port,
+            team,
+            unum,
+            robot_type,
+            sync,
+            data,
+        } => {
+            if !valid_team_name(&team) {
+                error!("--team {team:?}: use 1-15 letters, digits, '_' or '-'");
+                return ExitCode::from(2);
+            }
+            let Some(robot_type) = RobotType::new(robot_type) else {
+                return ExitCode::from(2);
+            };
+            let stand = match StandPose::load(&data.join("params/stand.toml")) {
+                Ok(s) => s,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let formation = match BeamFormation::load(&data.join("formations/beam.toml")) {
+                Ok(f) => f,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let brain = Brain::new(robot_type, unum, stand, formation);
+            let config = PlayerConfig {
+                host,
+                port,
+                team,
+                unum,
+                robot_type,
+                sync,
+            };
+            let runtime = match tokio::runtime::Builder::new_current_thread()
+                .enable_all()
+                .build()
+            {
+                Ok(r) => r,
+                Err(e) => {
+                    error!("cannot start the runtime: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
+            match runtime.block_on(player::run(config, brain)) {
+                // The server ending the game is a normal end of a player, but
+                // a lost connection is still reported as one.
+                Ok(stats) => {
+                    tracing::info!(?stats, "disconnected");
+                    ExitCode::from(3)
+                }
+                Err(e) => {
+                    error!("player stopped: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Command::Replay { dir } => {
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            match nao3d::agent::replay::replay(&dir, &mut out) {
+                Ok(summary) => {
+                    eprintln!(
+                        "replay: {} messages, {} parse errors, {} unknown predicates",
+                        summary.messages, summary.parse_errors, summary.unknown_predicates
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    error!("replay: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,5 @@
+//! How to move: joint control, poses, keyframe motions, get-ups, walk and
+//! kicks, producing joint targets from commands and the body state.
+
+pub mod joint_control;
+pub mod stand;
