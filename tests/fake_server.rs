@@ -111,9 +111,7 @@ fn check_reply(reply: &str, robot_type: u8, play_mode: &str, sync: bool) -> Vec<
             }
         } else if name == "say" {
             let msg = cmd.strip_prefix("say ").unwrap_or("");
-            if msg.is_empty()
-                || msg.len() > 20
-                || msg.bytes().any(|b| !(0x21..=0x7e).contains(&b))
+            if msg.is_empty() || msg.len() > 20 || msg.bytes().any(|b| !(0x21..=0x7e).contains(&b))
             {
                 wrong.push(format!("invalid say: ({cmd})"));
             }
@@ -163,7 +161,10 @@ async fn replay_recording(dir: &Path, robot_type: u8) {
             "init must come with the reply to the first message, only: {i}: {reply}"
         );
         if i == 0 {
-            assert!(reply.starts_with("(init (unum 2)(teamname FakeTest))"), "{reply}");
+            assert!(
+                reply.starts_with("(init (unum 2)(teamname FakeTest))"),
+                "{reply}"
+            );
         }
         beams += reply.matches("(beam ").count();
         wrong.extend(
@@ -174,7 +175,9 @@ async fn replay_recording(dir: &Path, robot_type: u8) {
     }
     // exactly one reply a message: nothing more arrives
     assert!(
-        read_frame(&mut conn, Duration::from_millis(300)).await.is_none(),
+        read_frame(&mut conn, Duration::from_millis(300))
+            .await
+            .is_none(),
         "an extra reply arrived"
     );
     assert!(wrong.is_empty(), "{}: {wrong:#?}", dir.display());
@@ -258,7 +261,9 @@ async fn bad_input_is_skipped_and_the_player_keeps_answering() {
         conn.flush().await.unwrap();
         tokio::time::sleep(Duration::from_millis(1)).await;
     }
-    assert!(read_frame(&mut conn, Duration::from_secs(3)).await.is_some());
+    assert!(read_frame(&mut conn, Duration::from_secs(3))
+        .await
+        .is_some());
 
     // several messages in one write: one reply each
     let mut many = Vec::new();
@@ -269,11 +274,15 @@ async fn bad_input_is_skipped_and_the_player_keeps_answering() {
     conn.write_all(&many).await.unwrap();
     for k in 0..5 {
         assert!(
-            read_frame(&mut conn, Duration::from_secs(3)).await.is_some(),
+            read_frame(&mut conn, Duration::from_secs(3))
+                .await
+                .is_some(),
             "reply {k} of 5"
         );
     }
-    assert!(read_frame(&mut conn, Duration::from_millis(300)).await.is_none());
+    assert!(read_frame(&mut conn, Duration::from_millis(300))
+        .await
+        .is_none());
 
     // a length prefix of 2^31: never allocated, the connection is dropped
     conn.write_all(&0x8000_0000u32.to_be_bytes()).await.unwrap();

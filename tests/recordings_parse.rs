@@ -63,10 +63,18 @@ fn vision_messages_see_what_the_truth_says_is_there() {
         let p = nao3d::protocol::parse(line.as_bytes()).unwrap();
         if let Some(v) = &p.vision {
             vision += 1;
-            assert!(v.landmark_count() + v.lines.len() > 0 || v.ball.is_some() || !v.players.is_empty() || line.contains("(See)"));
+            assert!(
+                v.landmark_count() + v.lines.len() > 0
+                    || v.ball.is_some()
+                    || !v.players.is_empty()
+                    || line.contains("(See)")
+            );
         }
         assert!(p.training.my_position.is_none());
         assert_eq!(p.unknown_predicates, 0, "{line}");
     }
-    assert!((90..=110).contains(&vision), "{vision} vision messages in 300");
+    assert!(
+        (90..=110).contains(&vision),
+        "{vision} vision messages in 300"
+    );
 }

@@ -85,10 +85,18 @@ impl JointId {
 
     /// The joint named `name` by the `HJ` perceptor.
     pub fn from_perceptor_name(name: &[u8]) -> Option<JointId> {
-        PERCEPTOR_NAMES
-            .iter()
-            .position(|n| n.as_bytes() == name)
-            .map(|i| JointId::ALL[i])
+        // hj1 hj2 | [lr]aj1-4 | [lr]lj1-7, decoded without a table search
+        let index = match name {
+            [b'h', b'j', d @ b'1'..=b'2'] => usize::from(d - b'1'),
+            [side @ (b'l' | b'r'), b'a', b'j', d @ b'1'..=b'4'] => {
+                2 + usize::from(*side == b'r') * 4 + usize::from(d - b'1')
+            }
+            [side @ (b'l' | b'r'), b'l', b'j', d @ b'1'..=b'7'] => {
+                10 + usize::from(*side == b'r') * 7 + usize::from(d - b'1')
+            }
+            _ => return None,
+        };
+        Some(JointId::ALL[index])
     }
 
     /// The joint named `name` as an effector.

@@ -135,12 +135,63 @@ fn text(i: &[u8]) -> Res<'_, &str> {
 }
 
 #[inline]
+fn is_delimiter(c: u8) -> bool {
+    c == b'(' || c == b')' || is_space(c)
+}
+
+/// A finite number. The server's `[-]digits.digits` is read in one pass
+/// (see [`super::number`]); anything else goes through the general path.
+#[inline]
 fn number(i: &[u8]) -> Res<'_, f64> {
+    let i = ws(i);
+    if let Some((v, used)) = fast_decimal(i) {
+        if i.get(used).is_none_or(|&c| is_delimiter(c)) {
+            return Ok((&i[used..], v));
+        }
+    }
     let (r, a) = atom(i)?;
     match parse_f64(a) {
         Some(v) => Ok((r, v)),
-        None => fail(ws(i), "expected a finite number"),
+        None => fail(i, "expected a finite number"),
     }
+}
+
+/// `[-]d+[.d*]` with at most 15 significant digits, exactly rounded
+/// (Clinger's fast path), and how many bytes it took.
+#[inline]
+fn fast_decimal(i: &[u8]) -> Option<(f64, usize)> {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let negative = i.first() == Some(&b'-');
+    let mut k = usize::from(negative);
+    let mut mantissa: u64 = 0;
+    let start = k;
+    while let Some(&c) = i.get(k) {
+        if !c.is_ascii_digit() {
+            break;
+        }
+        mantissa = mantissa * 10 + u64::from(c - b'0');
+        k += 1;
+    }
+    let int_digits = k - start;
+    if int_digits == 0 || int_digits > 15 {
+        return None;
+    }
+    let mut frac_digits = 0;
+    if i.get(k) == Some(&b'.') {
+        k += 1;
+        while let Some(&c) = i.get(k) {
+            if !c.is_ascii_digit() || int_digits + frac_digits >= 15 {
+                break;
+            }
+            mantissa = mantissa * 10 + u64::from(c - b'0');
+            k += 1;
+            frac_digits += 1;
+        }
+    }
+    let v = mantissa as f64 / POW10[frac_digits];
+    Some((if negative { -v } else { v }, k))
 }
 
 fn integer(i: &[u8]) -> Res<'_, u32> {
@@ -159,18 +210,23 @@ fn vector3(i: &[u8]) -> Res<'_, Vector3<f64>> {
 }
 
 /// `(KEY body)`, where the key must match.
+#[inline]
 fn keyed<'a, T>(
     i: &'a [u8],
     key: &'static [u8],
     what: &'static str,
     body: impl FnOnce(&'a [u8]) -> Res<'a, T>,
 ) -> Res<'a, T> {
-    let (i, ()) = open(i)?;
-    let (r, name) = atom(i)?;
-    if name != key {
-        return fail(ws(i), what);
+    let i = ws(i);
+    let n = key.len();
+    let matches = i.len() > n + 1
+        && i[0] == b'('
+        && i[1..=n].iter().zip(key).all(|(a, b)| a == b)
+        && is_delimiter(i[n + 1]);
+    if !matches {
+        return fail(i, what);
     }
-    let (r, v) = body(r)?;
+    let (r, v) = body(&i[n + 1..])?;
     let (r, ()) = close(r)?;
     Ok((r, v))
 }
