@@ -99,7 +99,7 @@ fn check_reply(reply: &str, robot_type: u8, play_mode: &str, sync: bool) -> Vec<
                     continue;
                 }
             };
-            if !(v.abs() <= max_speed(robot_type, name) * 1.0001) {
+            if v.is_nan() || v.abs() > max_speed(robot_type, name) * 1.0001 {
                 wrong.push(format!("({cmd}) over the type-{robot_type} limit"));
             }
             if name.ends_with('7') && robot_type != 4 {
