@@ -3,3 +3,4 @@
 
 pub mod joint_control;
 pub mod stand;
+pub mod walk;

@@ -1,0 +1,800 @@
+//! The walk engine: footsteps, the ZMP reference they imply, the CoM from
+//! ZMP preview control ([`super::preview`]), swing-foot trajectories, and
+//! both feet as poses in the torso frame for the leg inverse kinematics.
+//!
+//! Frames: the *walk frame* is fixed to the ground where the walk started
+//! (x, y on the ground, yaw about z); footholds and the CoM live there. The
+//! output is in the *torso frame*: origin at the torso centre, x forward,
+//! y left, z up. Feet are given by their sole centres.
+//!
+//! The engine knows nothing of sockets or the agent loop: a request and the
+//! cycle time in, foot poses out.
+
+use std::collections::VecDeque;
+
+use nalgebra::{Isometry2, Isometry3, Point2, Translation3, UnitQuaternion, Vector2, Vector3};
+
+use super::footsteps::{first_swing, step_target, Foot, WalkCommand};
+use super::parameters::WalkParameters;
+use super::preview::{CartState, PreviewController};
+
+/// What the walk is asked to do this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WalkRequest {
+    /// Come to a stand (finishing the step under way) and stay.
+    Stand,
+    /// Walk with this command (robot frame).
+    Walk(WalkCommand),
+}
+
+/// What a step of the plan does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum StepKind {
+    /// This foot swings to the step's target.
+    Swing(Foot),
+    /// Both feet down; the weight moves onto this foot (before the first
+    /// step from standing).
+    ShiftOnto(Foot),
+    /// Both feet down; the weight moves back to the middle (the last step).
+    ShiftToMiddle,
+}
+
+/// One step of the plan, in the walk frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlannedStep {
+    kind: StepKind,
+    /// Where the swing foot lands (swing steps only).
+    target: Isometry2<f64>,
+    /// Forward step length, for the acceleration limit of the next step.
+    forward: f64,
+    /// ZMP reference at the start and the end of a weight shift.
+    zmp_from: Vector2<f64>,
+    zmp_to: Vector2<f64>,
+}
+
+impl PlannedStep {
+    fn swing(&self) -> Option<Foot> {
+        match self.kind {
+            StepKind::Swing(f) => Some(f),
+            _ => None,
+        }
+    }
+
+    /// The foot to swing after this step.
+    fn next_swing(&self) -> Option<Foot> {
+        match self.kind {
+            StepKind::Swing(f) => Some(f.other()),
+            StepKind::ShiftOnto(s) => Some(s.other()),
+            StepKind::ShiftToMiddle => None,
+        }
+    }
+}
+
+/// The step under way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ActiveStep {
+    step: PlannedStep,
+    /// Cycles done.
+    k: usize,
+    /// The swing foot's pose when it lifted off.
+    liftoff: Isometry2<f64>,
+}
+
+/// The engine's mode. Transitions consume the old mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WalkMode {
+    /// Both feet down, CoM between them.
+    Standing,
+    /// Stepping with a command.
+    Walking,
+    /// Closing the feet and shifting back to the middle.
+    Stopping,
+}
+
+impl WalkMode {
+    fn next(self, request: WalkRequest, steps_left: bool) -> WalkMode {
+        match (self, request) {
+            (WalkMode::Standing, WalkRequest::Walk(c)) if !c.is_zero() => WalkMode::Walking,
+            (WalkMode::Standing, _) => WalkMode::Standing,
+            (WalkMode::Walking, WalkRequest::Walk(_)) => WalkMode::Walking,
+            (WalkMode::Walking, WalkRequest::Stand) => WalkMode::Stopping,
+            (WalkMode::Stopping, WalkRequest::Walk(c)) if !c.is_zero() => WalkMode::Walking,
+            (WalkMode::Stopping, _) if steps_left => WalkMode::Stopping,
+            (WalkMode::Stopping, _) => WalkMode::Standing,
+        }
+    }
+}
+
+/// One cycle's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkOutput {
+    pub left_foot_in_torso: Isometry3<f64>,
+    pub right_foot_in_torso: Isometry3<f64>,
+    /// The foot carrying the robot alone, `None` with both feet down.
+    pub support: Option<Foot>,
+    /// Shoulder pitch offsets for the arm swing, radians.
+    pub left_arm_swing: f64,
+    pub right_arm_swing: f64,
+    /// The torso's motion over this cycle, in its previous ground pose.
+    pub odometry: Isometry2<f64>,
+    pub mode: WalkMode,
+}
+
+/// The LIPM walk engine.
+#[derive(Debug, Clone)]
+pub struct WalkEngine {
+    params: WalkParameters,
+    preview: PreviewController,
+    cart_x: CartState,
+    cart_y: CartState,
+    left: Isometry2<f64>,
+    right: Isometry2<f64>,
+    mode: WalkMode,
+    current: Option<ActiveStep>,
+    plan: VecDeque<PlannedStep>,
+    step_cycles: usize,
+    double_support_cycles: usize,
+    last_torso: Isometry2<f64>,
+    last_forward: f64,
+    /// The foot to swing next once the step under way (if any) is done.
+    pending_swing: Option<Foot>,
+}
+
+/// Smooth 0..1 profile with zero speed at both ends.
+fn smooth(phase: f64) -> f64 {
+    let p = phase.clamp(0.0, 1.0);
+    0.5 - 0.5 * (std::f64::consts::PI * p).cos()
+}
+
+/// Interpolates two ground poses.
+fn lerp_pose(a: &Isometry2<f64>, b: &Isometry2<f64>, s: f64) -> Isometry2<f64> {
+    let t = a.translation.vector.lerp(&b.translation.vector, s);
+    let da = (b.rotation * a.rotation.inverse()).angle();
+    Isometry2::new(t, a.rotation.angle() + s * da)
+}
+
+/// Mean heading of two poses.
+fn mean_yaw(a: &Isometry2<f64>, b: &Isometry2<f64>) -> f64 {
+    let da = (b.rotation * a.rotation.inverse()).angle();
+    a.rotation.angle() + da / 2.0
+}
+
+impl WalkEngine {
+    /// An engine standing with its feet side by side at the walk frame's
+    /// origin, for a cycle of `dt` seconds.
+    pub fn new(params: WalkParameters, dt: f64) -> WalkEngine {
+        let horizon = (params.preview_horizon / dt).round().max(1.0) as usize;
+        let preview = PreviewController::new(
+            dt,
+            params.com_height,
+            horizon,
+            1.0,
+            params.preview_jerk_weight,
+        );
+        let step_cycles = (params.step_duration / dt).round().max(3.0) as usize;
+        let double_support_cycles = ((step_cycles as f64 * params.double_support_ratio).round()
+            as usize)
+            .min(step_cycles - 2);
+        let half = params.foot_separation / 2.0;
+        WalkEngine {
+            preview,
+            cart_x: CartState::at_rest(0.0),
+            cart_y: CartState::at_rest(0.0),
+            left: Isometry2::new(Vector2::new(0.0, half), 0.0),
+            right: Isometry2::new(Vector2::new(0.0, -half), 0.0),
+            mode: WalkMode::Standing,
+            current: None,
+            plan: VecDeque::with_capacity(16),
+            step_cycles,
+            double_support_cycles,
+            last_torso: Isometry2::identity(),
+            last_forward: 0.0,
+            pending_swing: None,
+            params,
+        }
+    }
+
+    pub fn mode(&self) -> WalkMode {
+        self.mode
+    }
+
+    pub fn parameters(&self) -> &WalkParameters {
+        &self.params
+    }
+
+    /// The CoM position in the walk frame.
+    pub fn com(&self) -> Vector2<f64> {
+        Vector2::new(self.cart_x.x[0], self.cart_y.x[0])
+    }
+
+    /// The CoM velocity in the walk frame.
+    pub fn com_velocity(&self) -> Vector2<f64> {
+        Vector2::new(self.cart_x.x[1], self.cart_y.x[1])
+    }
+
+    /// The ZMP the cart model has now, in the walk frame.
+    pub fn zmp(&self) -> Vector2<f64> {
+        Vector2::new(
+            self.preview.zmp(&self.cart_x),
+            self.preview.zmp(&self.cart_y),
+        )
+    }
+
+    /// Planted poses of both feet (the swing foot's is its lift-off pose).
+    pub fn feet(&self) -> (Isometry2<f64>, Isometry2<f64>) {
+        (self.left, self.right)
+    }
+
+    /// The swing foot's ground pose now, if a foot swings.
+    pub fn swing_pose(&self) -> Option<(Foot, Isometry2<f64>)> {
+        let a = self.current?;
+        let foot = a.step.swing()?;
+        Some((
+            foot,
+            lerp_pose(&a.liftoff, &a.step.target, self.swing_phase(a.k)),
+        ))
+    }
+
+    fn single_support_cycles(&self) -> usize {
+        self.step_cycles - self.double_support_cycles
+    }
+
+    fn swing_phase(&self, k: usize) -> f64 {
+        smooth(k as f64 / self.single_support_cycles() as f64)
+    }
+
+    fn foot(&self, f: Foot) -> Isometry2<f64> {
+        match f {
+            Foot::Left => self.left,
+            Foot::Right => self.right,
+        }
+    }
+
+    fn set_foot(&mut self, f: Foot, pose: Isometry2<f64>) {
+        match f {
+            Foot::Left => self.left = pose,
+            Foot::Right => self.right = pose,
+        }
+    }
+
+    /// ZMP reference point on a support foot: the sole centre plus the
+    /// offsets (forward, and toward the inside of the foot).
+    fn zmp_on(&self, foot: Foot, pose: &Isometry2<f64>) -> Vector2<f64> {
+        let offset = Vector2::new(
+            self.params.zmp_offset_x,
+            -foot.sign() * self.params.zmp_offset_y,
+        );
+        (pose * Point2::from(offset)).coords
+    }
+
+    fn midpoint(a: &Isometry2<f64>, b: &Isometry2<f64>) -> Vector2<f64> {
+        (a.translation.vector + b.translation.vector) / 2.0
+    }
+
+    /// Re-plans the steps not yet begun from the current command.
+    fn replan(&mut self, request: WalkRequest) {
+        self.plan.clear();
+        // the feet and the ZMP as they will be once the step under way ends
+        let (mut left, mut right) = (self.left, self.right);
+        let (mut next_swing, mut last_zmp) = match self.current {
+            Some(a) => {
+                let zmp = match a.step.kind {
+                    StepKind::Swing(f) => {
+                        match f {
+                            Foot::Left => left = a.step.target,
+                            Foot::Right => right = a.step.target,
+                        }
+                        self.zmp_on(f, &a.step.target)
+                    }
+                    _ => a.step.zmp_to,
+                };
+                (a.step.next_swing(), zmp)
+            }
+            None => {
+                let zmp = match self.pending_swing {
+                    Some(f) => {
+                        let s = f.other();
+                        self.zmp_on(s, &self.foot(s))
+                    }
+                    None => Self::midpoint(&left, &right),
+                };
+                (self.pending_swing, zmp)
+            }
+        };
+        let mut forward = self.current.map_or(self.last_forward, |a| a.step.forward);
+        match request {
+            WalkRequest::Walk(command) if !command.is_zero() => {
+                let mut swing = match next_swing {
+                    Some(f) => f,
+                    None => {
+                        // from standing: shift the weight onto the support
+                        // foot first
+                        let f = first_swing(&command);
+                        let s = f.other();
+                        let pose = if s == Foot::Left { left } else { right };
+                        let to = self.zmp_on(s, &pose);
+                        self.plan.push_back(PlannedStep {
+                            kind: StepKind::ShiftOnto(s),
+                            target: pose,
+                            forward: 0.0,
+                            zmp_from: last_zmp,
+                            zmp_to: to,
+                        });
+                        f
+                    }
+                };
+                let cycles_needed = self.preview.horizon() + self.step_cycles;
+                let mut covered = 0;
+                while covered < cycles_needed && self.plan.len() < 15 {
+                    let support_pose = if swing == Foot::Left { right } else { left };
+                    let (relative, fw) = step_target(&self.params, swing, &command, forward);
+                    let target = support_pose * relative;
+                    self.plan.push_back(PlannedStep {
+                        kind: StepKind::Swing(swing),
+                        target,
+                        forward: fw,
+                        zmp_from: last_zmp,
+                        zmp_to: self.zmp_on(swing, &target),
+                    });
+                    match swing {
+                        Foot::Left => left = target,
+                        Foot::Right => right = target,
+                    }
+                    last_zmp = self.zmp_on(swing, &target);
+                    forward = fw;
+                    swing = swing.other();
+                    covered += self.step_cycles;
+                }
+            }
+            _ => {
+                // stop: slow down within the step-change limit (the CoM
+                // carries momentum that a single closing step cannot take
+                // up), close the feet, then shift to the middle
+                if let Some(mut swing) = next_swing.take() {
+                    let zero = WalkCommand::default();
+                    while self.plan.len() < 12 {
+                        let support_pose = if swing == Foot::Left { right } else { left };
+                        let current = if swing == Foot::Left { left } else { right };
+                        let (relative, fw) = step_target(&self.params, swing, &zero, forward);
+                        let target = support_pose * relative;
+                        let gap = current.inverse() * target;
+                        let closed = gap.translation.vector.norm() < 0.005
+                            && gap.rotation.angle().abs() < 0.02;
+                        if closed && fw.abs() < 1e-9 {
+                            break;
+                        }
+                        self.plan.push_back(PlannedStep {
+                            kind: StepKind::Swing(swing),
+                            target,
+                            forward: fw,
+                            zmp_from: last_zmp,
+                            zmp_to: self.zmp_on(swing, &target),
+                        });
+                        match swing {
+                            Foot::Left => left = target,
+                            Foot::Right => right = target,
+                        }
+                        last_zmp = self.zmp_on(swing, &target);
+                        forward = fw;
+                        swing = swing.other();
+                    }
+                    self.plan.push_back(PlannedStep {
+                        kind: StepKind::ShiftToMiddle,
+                        target: Isometry2::identity(),
+                        forward: 0.0,
+                        zmp_from: last_zmp,
+                        zmp_to: Self::midpoint(&left, &right),
+                    });
+                }
+            }
+        }
+    }
+
+    /// The ZMP reference `j` cycles from now, from the step under way and
+    /// the plan; past the plan, the middle between the final feet.
+    fn reference(&self, j: usize) -> Vector2<f64> {
+        let (mut left, mut right) = (self.left, self.right);
+        let mut remaining = j;
+        let steps = self
+            .current
+            .iter()
+            .map(|a| (a.step, a.k))
+            .chain(self.plan.iter().map(|s| (*s, 0)));
+        let mut last = None;
+        for (step, k0) in steps {
+            last = Some(step.kind);
+            let left_in_step = self.step_cycles - k0;
+            if remaining < left_in_step {
+                let k = k0 + remaining;
+                return match step.kind {
+                    StepKind::Swing(f) => {
+                        let support = f.other();
+                        let pose = if support == Foot::Left { left } else { right };
+                        let support_zmp = self.zmp_on(support, &pose);
+                        let ss = self.single_support_cycles();
+                        if k < ss {
+                            support_zmp
+                        } else {
+                            // double support: toward the landed foot
+                            let u = (k - ss + 1) as f64 / (self.double_support_cycles + 1) as f64;
+                            support_zmp.lerp(&step.zmp_to, u)
+                        }
+                    }
+                    _ => {
+                        let u = smooth((k + 1) as f64 / self.step_cycles as f64);
+                        step.zmp_from.lerp(&step.zmp_to, u)
+                    }
+                };
+            }
+            remaining -= left_in_step;
+            match step.kind {
+                StepKind::Swing(Foot::Left) => left = step.target,
+                StepKind::Swing(Foot::Right) => right = step.target,
+                _ => {}
+            }
+        }
+        // past the plan: on the last landed foot while walking on, else in
+        // the middle
+        match last {
+            Some(StepKind::Swing(f)) => {
+                let pose = if f == Foot::Left { left } else { right };
+                self.zmp_on(f, &pose)
+            }
+            Some(StepKind::ShiftOnto(s)) => {
+                let pose = if s == Foot::Left { left } else { right };
+                self.zmp_on(s, &pose)
+            }
+            Some(StepKind::ShiftToMiddle) | None => Self::midpoint(&left, &right),
+        }
+    }
+
+    /// One cycle.
+    pub fn step(&mut self, request: WalkRequest) -> WalkOutput {
+        let steps_left = self.current.is_some() || !self.plan.is_empty();
+        let mode = self.mode;
+        self.mode = mode.next(request, steps_left);
+        let effective = match self.mode {
+            WalkMode::Walking => request,
+            _ => WalkRequest::Stand,
+        };
+        if self.mode != WalkMode::Standing || steps_left {
+            self.replan(effective);
+        }
+        if self.current.is_none() {
+            if let Some(next) = self.plan.pop_front() {
+                let liftoff = next.swing().map_or(Isometry2::identity(), |f| self.foot(f));
+                self.current = Some(ActiveStep {
+                    step: next,
+                    k: 0,
+                    liftoff,
+                });
+            }
+        }
+        // CoM: one preview-control cycle on each axis
+        let refs: Vec<Vector2<f64>> = (0..=self.preview.horizon())
+            .map(|j| self.reference(j))
+            .collect();
+        self.preview.step(&mut self.cart_x, |j| refs[j].x);
+        self.preview.step(&mut self.cart_y, |j| refs[j].y);
+
+        // feet
+        let mut support = None;
+        let mut swing_lift = 0.0;
+        let mut swing_pose = None;
+        if let Some(mut a) = self.current {
+            a.k += 1;
+            if let Some(f) = a.step.swing() {
+                let ss = self.single_support_cycles();
+                let phase = a.k as f64 / ss as f64;
+                if a.k <= ss {
+                    support = Some(f.other());
+                    swing_lift =
+                        self.params.foot_lift * (std::f64::consts::PI * phase.min(1.0)).sin();
+                }
+                swing_pose = Some((f, lerp_pose(&a.liftoff, &a.step.target, smooth(phase))));
+            }
+            if a.k >= self.step_cycles {
+                if let Some(f) = a.step.swing() {
+                    self.set_foot(f, a.step.target);
+                    self.last_forward = a.step.forward;
+                }
+                self.pending_swing = a.step.next_swing();
+                swing_pose = None;
+                swing_lift = 0.0;
+                self.current = None;
+            } else {
+                self.current = Some(a);
+            }
+        }
+        if self.mode == WalkMode::Standing && self.current.is_none() && self.plan.is_empty() {
+            self.last_forward = 0.0;
+            self.pending_swing = None;
+        }
+        let (left2, right2) = match swing_pose {
+            Some((Foot::Left, p)) => (p, self.right),
+            Some((Foot::Right, p)) => (self.left, p),
+            None => (self.left, self.right),
+        };
+        let (left_lift, right_lift) = match swing_pose {
+            Some((Foot::Left, _)) => (swing_lift, 0.0),
+            Some((Foot::Right, _)) => (0.0, swing_lift),
+            None => (0.0, 0.0),
+        };
+
+        // torso over the CoM, heading between the feet
+        let yaw = mean_yaw(&left2, &right2);
+        let torso_ground = Isometry2::new(self.com(), yaw)
+            * Isometry2::translation(self.params.torso_offset_x, 0.0);
+        let torso = Isometry3::from_parts(
+            Translation3::new(
+                torso_ground.translation.x,
+                torso_ground.translation.y,
+                self.params.torso_height,
+            ),
+            UnitQuaternion::from_euler_angles(0.0, self.params.torso_pitch_deg.to_radians(), yaw),
+        );
+        let foot3 = |p: &Isometry2<f64>, lift: f64| {
+            Isometry3::from_parts(
+                Translation3::new(p.translation.x, p.translation.y, lift),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), p.rotation.angle()),
+            )
+        };
+        let torso_inv = torso.inverse();
+        let left_foot_in_torso = torso_inv * foot3(&left2, left_lift);
+        let right_foot_in_torso = torso_inv * foot3(&right2, right_lift);
+
+        // arms swing against the opposite foot's advance
+        let in_torso = |p: &Isometry2<f64>| (torso_ground.inverse() * p).translation.x;
+        let gain = self.params.arm_swing_deg_per_m.to_radians();
+        let left_arm_swing = -gain * in_torso(&right2);
+        let right_arm_swing = -gain * in_torso(&left2);
+
+        let odometry = self.last_torso.inverse() * torso_ground;
+        self.last_torso = torso_ground;
+        WalkOutput {
+            left_foot_in_torso,
+            right_foot_in_torso,
+            support,
+            left_arm_swing,
+            right_arm_swing,
+            odometry,
+            mode: self.mode,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::RobotType;
+    use crate::skills::walk::parameters::WalkParameterSet;
+
+    const DT: f64 = 0.02;
+    /// Sole size (naoleg.rsg: FootSizeY 0.16 long, FootSizeX 0.08 wide).
+    const HALF_LENGTH: f64 = 0.08;
+    const HALF_WIDTH: f64 = 0.04;
+
+    fn engine() -> WalkEngine {
+        let p = WalkParameterSet::builtin()
+            .for_type(RobotType::new(0).unwrap())
+            .clone();
+        WalkEngine::new(p, DT)
+    }
+
+    fn in_foot(p: &Vector2<f64>, foot: &Isometry2<f64>, margin: f64) -> bool {
+        let local = foot.inverse() * Point2::from(*p);
+        local.x.abs() <= HALF_LENGTH + margin && local.y.abs() <= HALF_WIDTH + margin
+    }
+
+    /// The ZMP lies in the support polygon: the support foot alone in single
+    /// support, the hull of both feet (approximated by the quadrilateral of
+    /// their sole centres, widened) otherwise.
+    fn zmp_supported(e: &WalkEngine, out: &WalkOutput, margin: f64) -> bool {
+        let z = e.zmp();
+        let (l, r) = e.feet();
+        let (l, r) = match e.swing_pose() {
+            Some((Foot::Left, p)) => (p, r),
+            Some((Foot::Right, p)) => (l, p),
+            None => (l, r),
+        };
+        match out.support {
+            Some(Foot::Left) => in_foot(&z, &l, margin),
+            Some(Foot::Right) => in_foot(&z, &r, margin),
+            None => {
+                // within the segment between the feet, widened by a sole
+                let a = l.translation.vector;
+                let b = r.translation.vector;
+                let ab = b - a;
+                let t = ((z - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+                let closest = a + ab * t;
+                (z - closest).norm() <= HALF_LENGTH + margin
+            }
+        }
+    }
+
+    #[test]
+    fn standing_stays_still() {
+        let mut e = engine();
+        for _ in 0..100 {
+            let out = e.step(WalkRequest::Stand);
+            assert_eq!(out.mode, WalkMode::Standing);
+            assert!(out.support.is_none());
+        }
+        assert!(e.com().norm() < 1e-9);
+    }
+
+    #[test]
+    fn walks_forward_at_the_commanded_speed_with_the_zmp_supported() {
+        let mut e = engine();
+        let v = 0.3;
+        let cmd = WalkCommand {
+            forward: v,
+            ..Default::default()
+        };
+        let mut x_at = Vec::new();
+        for k in 0..600 {
+            let out = e.step(WalkRequest::Walk(cmd));
+            assert!(
+                zmp_supported(&e, &out, 0.01),
+                "cycle {k}: ZMP {:?} unsupported",
+                e.zmp()
+            );
+            x_at.push(e.com().x);
+        }
+        // after the ramp-up, the mean speed over 6 s matches the command
+        let mean = (x_at[599] - x_at[299]) / (300.0 * DT);
+        assert!((mean - v).abs() < 0.03, "mean speed {mean}");
+        assert!(e.com().y.abs() < 0.06, "no lateral drift: {}", e.com().y);
+    }
+
+    #[test]
+    fn lipm_holds_for_the_planned_com() {
+        // the ZMP implied by the CoM's acceleration (p = x - z/g x'')
+        // equals what the engine reports, and tracks its reference
+        let mut e = engine();
+        let cmd = WalkCommand {
+            forward: 0.2,
+            left: 0.05,
+            turn: 0.2,
+        };
+        let z_c = e.parameters().com_height;
+        let mut xs = Vec::new();
+        for _ in 0..400 {
+            let r = e.reference(0);
+            e.step(WalkRequest::Walk(cmd));
+            xs.push((e.com(), e.zmp(), r));
+        }
+        let mut worst = 0.0f64;
+        for w in xs.windows(3).skip(50) {
+            let acc = (w[2].0 - 2.0 * w[1].0 + w[0].0) / (DT * DT);
+            let zmp = w[1].0 - acc * z_c / crate::skills::walk::preview::GRAVITY;
+            assert!(
+                (zmp - w[1].1).norm() < 0.01,
+                "LIPM: {zmp:?} vs {:?}",
+                w[1].1
+            );
+            worst = worst.max((w[1].1 - w[1].2).norm());
+        }
+        assert!(worst < 0.05, "ZMP strays {worst} m from its reference");
+    }
+
+    #[test]
+    fn omnidirectional_mean_velocities_match_the_command() {
+        for cmd in [
+            WalkCommand {
+                forward: 0.0,
+                left: 0.15,
+                turn: 0.0,
+            },
+            WalkCommand {
+                forward: -0.15,
+                left: 0.0,
+                turn: 0.0,
+            },
+            WalkCommand {
+                forward: 0.0,
+                left: 0.0,
+                turn: 0.8,
+            },
+        ] {
+            let mut e = engine();
+            let mut yaw_total = 0.0;
+            let mut start = None;
+            for k in 0..500 {
+                let out = e.step(WalkRequest::Walk(cmd));
+                if k >= 200 {
+                    yaw_total += out.odometry.rotation.angle();
+                    if start.is_none() {
+                        start = Some(e.com());
+                    }
+                }
+            }
+            let secs = 300.0 * DT;
+            let moved = e.com() - start.unwrap();
+            if cmd.turn == 0.0 {
+                let v = moved / secs;
+                assert!(
+                    (v.x - cmd.forward).abs() < 0.03 && (v.y - cmd.left).abs() < 0.03,
+                    "{cmd:?}: {v:?}"
+                );
+            } else {
+                let w = yaw_total / secs;
+                assert!((w - cmd.turn).abs() < 0.1, "{cmd:?}: turned {w} rad/s");
+            }
+        }
+    }
+
+    #[test]
+    fn stops_with_feet_together_and_com_between_them() {
+        let mut e = engine();
+        let cmd = WalkCommand {
+            forward: 0.3,
+            left: 0.0,
+            turn: 0.3,
+        };
+        for k in 0..150 {
+            let out = e.step(WalkRequest::Walk(cmd));
+            assert!(
+                zmp_supported(&e, &out, 0.01),
+                "walking cycle {k}: zmp {:?} ref {:?} feet {:?} swing {:?} support {:?}",
+                e.zmp(),
+                e.reference(0),
+                e.feet(),
+                e.swing_pose(),
+                out.support
+            );
+        }
+        let mut standing_at = None;
+        for k in 0..300 {
+            let out = e.step(WalkRequest::Stand);
+            assert!(
+                zmp_supported(&e, &out, 0.01),
+                "cycle {k}: zmp {:?} feet {:?} swing {:?} support {:?}",
+                e.zmp(),
+                e.feet(),
+                e.swing_pose(),
+                out.support
+            );
+            if out.mode == WalkMode::Standing && standing_at.is_none() {
+                standing_at = Some(k);
+            }
+        }
+        assert!(
+            standing_at.is_some_and(|k| k < 100),
+            "stood after {standing_at:?} cycles"
+        );
+        let (l, r) = e.feet();
+        let rel = r.inverse() * l;
+        assert!(
+            (rel.translation.y - e.parameters().foot_separation).abs() < 0.01,
+            "{rel:?}"
+        );
+        assert!(
+            rel.translation.x.abs() < 0.01 && rel.rotation.angle().abs() < 0.03,
+            "{rel:?}"
+        );
+        let mid = (l.translation.vector + r.translation.vector) / 2.0;
+        assert!(
+            (e.com() - mid).norm() < 0.01,
+            "CoM {:?} vs middle {mid:?}",
+            e.com()
+        );
+    }
+
+    #[test]
+    fn feet_in_torso_frame_are_below_and_beside_the_torso() {
+        let mut e = engine();
+        let cmd = WalkCommand {
+            forward: 0.4,
+            left: 0.0,
+            turn: 0.0,
+        };
+        for _ in 0..300 {
+            let out = e.step(WalkRequest::Walk(cmd));
+            let l = out.left_foot_in_torso.translation.vector;
+            let r = out.right_foot_in_torso.translation.vector;
+            assert!(l.z < -0.2 && r.z < -0.2);
+            assert!(l.y > r.y + 0.05, "left foot left of the right: {l:?} {r:?}");
+        }
+    }
+}

@@ -1,0 +1,224 @@
+//! Every tunable of the walk, one typed struct, read from
+//! `params/walk.toml` (with per-robot-type overrides) so that an optimizer
+//! can rewrite it. Unknown fields are errors.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::config::{parse_toml, ConfigError};
+
+/// The walk's parameters for one robot type. Lengths in metres, times in
+/// seconds, angles in degrees in the file and radians in code where a name
+/// says `_rad`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkParameters {
+    /// Duration of one step (single plus double support).
+    pub step_duration: f64,
+    /// Fraction of a step with both feet on the ground, at its end.
+    pub double_support_ratio: f64,
+    /// Height of the pendulum (the CoM over the ground) for the dynamics.
+    pub com_height: f64,
+    /// Height of the torso centre over the soles, kinematics.
+    pub torso_height: f64,
+    /// Torso centre ahead of the CoM, metres (the legs and arms sit behind).
+    pub torso_offset_x: f64,
+    /// Forward lean of the torso, degrees.
+    pub torso_pitch_deg: f64,
+    /// Lateral distance between the two soles' centres when standing.
+    pub foot_separation: f64,
+    /// Swing foot's highest point over the ground.
+    pub foot_lift: f64,
+    /// ZMP reference ahead of the sole centre.
+    pub zmp_offset_x: f64,
+    /// ZMP reference toward the inside of the support foot.
+    pub zmp_offset_y: f64,
+    /// Largest forward speed, m/s.
+    pub max_forward: f64,
+    /// Largest backward speed, m/s (positive).
+    pub max_backward: f64,
+    /// Largest sideways speed, m/s.
+    pub max_sideways: f64,
+    /// Largest turning speed, degrees/s.
+    pub max_turn_deg: f64,
+    /// Largest change of the forward step length between two steps, m.
+    pub max_step_change: f64,
+    /// Shoulder pitch swing per metre of the opposite foot's advance, deg/m.
+    pub arm_swing_deg_per_m: f64,
+    /// Ankle pitch correction per rad/s of torso pitch rate.
+    pub gyro_ankle_pitch_gain: f64,
+    /// Hip roll correction per rad/s of torso roll rate.
+    pub gyro_hip_roll_gain: f64,
+    /// Preview horizon, seconds.
+    pub preview_horizon: f64,
+    /// Preview controller's jerk weight relative to the ZMP error weight.
+    pub preview_jerk_weight: f64,
+}
+
+/// `params/walk.toml`: a default block and sparse per-type overrides.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WalkFile {
+    default: WalkParameters,
+    #[serde(default)]
+    r#type: BTreeMap<String, toml::Table>,
+}
+
+/// The walk parameters of all five types.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkParameterSet {
+    per_type: [WalkParameters; 5],
+}
+
+/// The built-in copy of `params/walk.toml`.
+pub const DEFAULT_WALK_TOML: &str = include_str!("../../../params/walk.toml");
+
+impl WalkParameterSet {
+    pub fn load(path: &Path) -> Result<WalkParameterSet, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        WalkParameterSet::parse(path, &text)
+    }
+
+    /// Parses the file's text; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<WalkParameterSet, ConfigError> {
+        let file: WalkFile = parse_toml(path, text)?;
+        let invalid = |message: String| ConfigError::Invalid {
+            path: path.to_owned(),
+            line: 1,
+            message,
+        };
+        let default_table =
+            toml::Table::try_from(&file.default).map_err(|e| invalid(format!("default: {e}")))?;
+        let mut per_type = Vec::with_capacity(5);
+        for t in 0..5 {
+            let mut table = default_table.clone();
+            if let Some(over) = file.r#type.get(&t.to_string()) {
+                for (k, v) in over {
+                    if !table.contains_key(k) {
+                        return Err(invalid(format!("type.{t}: unknown field `{k}`")));
+                    }
+                    table.insert(k.clone(), v.clone());
+                }
+            }
+            let p: WalkParameters = table
+                .try_into()
+                .map_err(|e| invalid(format!("type.{t}: {e}")))?;
+            p.validate()
+                .map_err(|m| invalid(format!("type.{t}: {m}")))?;
+            per_type.push(p);
+        }
+        for k in file.r#type.keys() {
+            if !matches!(k.as_str(), "0" | "1" | "2" | "3" | "4") {
+                return Err(invalid(format!("type.{k}: robot types are 0..4")));
+            }
+        }
+        let per_type: [WalkParameters; 5] = per_type
+            .try_into()
+            .map_err(|_| invalid("five robot types expected".to_owned()))?;
+        Ok(WalkParameterSet { per_type })
+    }
+
+    pub fn builtin() -> WalkParameterSet {
+        // covered by a test; an unreadable built-in copy is a build error
+        WalkParameterSet::parse(Path::new("params/walk.toml"), DEFAULT_WALK_TOML)
+            .unwrap_or_else(|e| panic!("built-in params/walk.toml: {e}"))
+    }
+
+    pub fn for_type(&self, robot_type: crate::protocol::RobotType) -> &WalkParameters {
+        &self.per_type[usize::from(robot_type.id())]
+    }
+}
+
+impl WalkParameters {
+    /// Checks ranges the engine relies on.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("step_duration", self.step_duration),
+            ("com_height", self.com_height),
+            ("torso_height", self.torso_height),
+            ("foot_separation", self.foot_separation),
+            ("preview_horizon", self.preview_horizon),
+            ("preview_jerk_weight", self.preview_jerk_weight),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v}: must be a positive number"));
+            }
+        }
+        if !(0.0..0.9).contains(&self.double_support_ratio) {
+            return Err(format!(
+                "double_support_ratio = {}: must be in [0, 0.9)",
+                self.double_support_ratio
+            ));
+        }
+        if self.step_duration < 0.06 {
+            return Err("step_duration: at least three cycles (0.06 s)".to_owned());
+        }
+        let all = [
+            self.torso_offset_x,
+            self.torso_pitch_deg,
+            self.foot_lift,
+            self.zmp_offset_x,
+            self.zmp_offset_y,
+            self.max_forward,
+            self.max_backward,
+            self.max_sideways,
+            self.max_turn_deg,
+            self.max_step_change,
+            self.arm_swing_deg_per_m,
+            self.gyro_ankle_pitch_gain,
+            self.gyro_hip_roll_gain,
+        ];
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err("every parameter must be a finite number".to_owned());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::RobotType;
+
+    #[test]
+    fn builtin_file_loads_with_overrides() {
+        let set =
+            WalkParameterSet::parse(Path::new("params/walk.toml"), DEFAULT_WALK_TOML).unwrap();
+        for t in RobotType::ALL {
+            set.for_type(t).validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn overrides_apply_to_one_type_only() {
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.4]\nfoot_lift = 0.123\n");
+        let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
+        assert_eq!(set.for_type(RobotType::new(4).unwrap()).foot_lift, 0.123);
+        assert_ne!(set.for_type(RobotType::new(2).unwrap()).foot_lift, 0.123);
+    }
+
+    #[test]
+    fn unknown_fields_and_types_are_errors() {
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.2]\nwobble = 1.0\n");
+        let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
+        assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.7]\nfoot_lift = 0.1\n");
+        assert!(WalkParameterSet::parse(Path::new("w.toml"), &text).is_err());
+        let text = DEFAULT_WALK_TOML.replace("step_duration = ", "step_durations = ");
+        let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
+        assert!(e.to_string().starts_with("w.toml:"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_values_are_errors() {
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.2]\ncom_height = -1.0\n");
+        let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
+        assert!(e.to_string().contains("com_height"), "{e}");
+    }
+}
