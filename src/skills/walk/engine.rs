@@ -271,6 +271,45 @@ impl WalkEngine {
         (a.translation.vector + b.translation.vector) / 2.0
     }
 
+    /// Where `swing` lands next, in the walk frame, and its forward length.
+    fn next_foothold(
+        &self,
+        swing: Foot,
+        command: &WalkCommand,
+        forward: f64,
+        left: &Isometry2<f64>,
+        right: &Isometry2<f64>,
+    ) -> (Isometry2<f64>, f64) {
+        let support_pose = if swing == Foot::Left { right } else { left };
+        let (relative, fw) = step_target(&self.params, swing, command, forward);
+        (support_pose * relative, fw)
+    }
+
+    /// Appends a swing step and moves the planning state past it.
+    fn push_swing(
+        &mut self,
+        swing: Foot,
+        target: Isometry2<f64>,
+        forward: f64,
+        left: &mut Isometry2<f64>,
+        right: &mut Isometry2<f64>,
+        last_zmp: &mut Vector2<f64>,
+    ) {
+        let zmp_to = self.zmp_on(swing, &target);
+        self.plan.push_back(PlannedStep {
+            kind: StepKind::Swing(swing),
+            target,
+            forward,
+            zmp_from: *last_zmp,
+            zmp_to,
+        });
+        match swing {
+            Foot::Left => *left = target,
+            Foot::Right => *right = target,
+        }
+        *last_zmp = zmp_to;
+    }
+
     /// Re-plans the steps not yet begun from the current command.
     fn replan(&mut self, request: WalkRequest) {
         self.plan.clear();
@@ -326,21 +365,8 @@ impl WalkEngine {
                 let cycles_needed = self.preview.horizon() + self.step_cycles;
                 let mut covered = 0;
                 while covered < cycles_needed && self.plan.len() < 15 {
-                    let support_pose = if swing == Foot::Left { right } else { left };
-                    let (relative, fw) = step_target(&self.params, swing, &command, forward);
-                    let target = support_pose * relative;
-                    self.plan.push_back(PlannedStep {
-                        kind: StepKind::Swing(swing),
-                        target,
-                        forward: fw,
-                        zmp_from: last_zmp,
-                        zmp_to: self.zmp_on(swing, &target),
-                    });
-                    match swing {
-                        Foot::Left => left = target,
-                        Foot::Right => right = target,
-                    }
-                    last_zmp = self.zmp_on(swing, &target);
+                    let (target, fw) = self.next_foothold(swing, &command, forward, &left, &right);
+                    self.push_swing(swing, target, fw, &mut left, &mut right, &mut last_zmp);
                     forward = fw;
                     swing = swing.other();
                     covered += self.step_cycles;
@@ -353,28 +379,15 @@ impl WalkEngine {
                 if let Some(mut swing) = next_swing.take() {
                     let zero = WalkCommand::default();
                     while self.plan.len() < 12 {
-                        let support_pose = if swing == Foot::Left { right } else { left };
                         let current = if swing == Foot::Left { left } else { right };
-                        let (relative, fw) = step_target(&self.params, swing, &zero, forward);
-                        let target = support_pose * relative;
+                        let (target, fw) = self.next_foothold(swing, &zero, forward, &left, &right);
                         let gap = current.inverse() * target;
                         let closed = gap.translation.vector.norm() < 0.005
                             && gap.rotation.angle().abs() < 0.02;
                         if closed && fw.abs() < 1e-9 {
                             break;
                         }
-                        self.plan.push_back(PlannedStep {
-                            kind: StepKind::Swing(swing),
-                            target,
-                            forward: fw,
-                            zmp_from: last_zmp,
-                            zmp_to: self.zmp_on(swing, &target),
-                        });
-                        match swing {
-                            Foot::Left => left = target,
-                            Foot::Right => right = target,
-                        }
-                        last_zmp = self.zmp_on(swing, &target);
+                        self.push_swing(swing, target, fw, &mut left, &mut right, &mut last_zmp);
                         forward = fw;
                         swing = swing.other();
                     }
