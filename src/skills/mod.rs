@@ -2,6 +2,7 @@
 //! kicks, producing joint targets from commands and the body state.
 
 pub mod joint_control;
+pub mod keyframe;
 pub mod leg_geometry;
 pub mod leg_kinematics;
 pub mod stand;
