@@ -227,6 +227,24 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// A frame without per-type overrides (for motions built in code, such
+    /// as a transition into a pose).
+    pub fn new(
+        name: Option<String>,
+        duration: f64,
+        interpolation: Interpolation,
+        joints: Joints<Option<f64>>,
+    ) -> Frame {
+        Frame {
+            name,
+            duration,
+            interpolation,
+            saturate: false,
+            joints,
+            overrides: Vec::new(),
+        }
+    }
+
     /// Duration and targets for one type (overrides applied).
     fn for_type(&self, robot_type: RobotType) -> (f64, Joints<Option<f64>>) {
         let mut duration = self.duration;

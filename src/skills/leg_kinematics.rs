@@ -204,8 +204,21 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// Forward kinematics: the foot pose of `side` for the leg angles.
-pub fn foot_pose(geometry: &LegGeometry, side: Side, angles: &LegAngles) -> FootPose {
+/// The joint centres of one leg in the torso frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegPoints {
+    /// Where the three hip axes meet.
+    pub hip: Vector3<f64>,
+    /// On the knee axis.
+    pub knee: Vector3<f64>,
+    /// On the ankle pitch axis.
+    pub ankle: Vector3<f64>,
+    /// The foot frame.
+    pub foot: FootPose,
+}
+
+/// Forward kinematics with the points along the leg.
+pub fn leg_points(geometry: &LegGeometry, side: Side, angles: &LegAngles) -> LegPoints {
     let g = geometry;
     let hip_rot = Rotation3::from_axis_angle(&hip_yaw_pitch_axis(side), angles.hip_yaw_pitch)
         * rot_x(angles.hip_roll)
@@ -213,15 +226,26 @@ pub fn foot_pose(geometry: &LegGeometry, side: Side, angles: &LegAngles) -> Foot
     let knee_rot = hip_rot * rot_y(-angles.knee_pitch);
     let ankle_rot = knee_rot * rot_y(-angles.ankle_pitch);
     let foot_rot = ankle_rot * rot_x(angles.ankle_roll);
-    let position = g.hip(side)
-        + hip_rot * g.hip_to_knee
-        + knee_rot * Vector3::new(0.0, 0.0, -g.shank_length)
+    let hip = g.hip(side);
+    let knee = hip + hip_rot * g.hip_to_knee;
+    let ankle = knee + knee_rot * Vector3::new(0.0, 0.0, -g.shank_length);
+    let position = ankle
         + ankle_rot * Vector3::new(0.0, 0.0, -g.ankle_roll_drop)
         + foot_rot * Vector3::new(0.0, 0.0, -g.sole_drop);
-    FootPose {
-        position,
-        rotation: foot_rot,
+    LegPoints {
+        hip,
+        knee,
+        ankle,
+        foot: FootPose {
+            position,
+            rotation: foot_rot,
+        },
     }
+}
+
+/// Forward kinematics: the foot pose of `side` for the leg angles.
+pub fn foot_pose(geometry: &LegGeometry, side: Side, angles: &LegAngles) -> FootPose {
+    leg_points(geometry, side, angles).foot
 }
 
 /// Knee, ankle pitch and ankle roll of one branch, and how far the hip-ankle

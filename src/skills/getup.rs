@@ -1,0 +1,560 @@
+//! Fall handling: a protective pose while falling, then getting up — one
+//! motion for lying face down, one for face up, a roll for lying on a side —
+//! with a pause to settle, retries and a limit.
+//!
+//! The state machine is an enum whose transitions consume the old state
+//! ([`GetUp::step`] takes `self` by value), so no state can be left half
+//! updated and every transition is one `match` arm. The world model says how
+//! the body lies ([`Posture`]); the motions are keyframe files
+//! (`motions/getup_front.toml`, `getup_back.toml`, `roll_side.toml`,
+//! `fall_protect.toml`) and the timing is `params/getup.toml`.
+//!
+//! ```text
+//!  Idle --falling--> Protecting --lying--> Settling --still--> Rising(front|back)
+//!   ^                    |                  ^   |                  | done: upright? -> Idle
+//!   |<------upright------+                  |   +--on a side--> Rolling --done--> Settling
+//!   |                                       +-- attempt failed (aborted / still lying)
+//!   +<---- upright -------------------- GaveUp (after max_attempts; retries after a pause)
+//! ```
+//!
+//! Why settle first: a get-up started while the body still rocks from the
+//! impact starts from the wrong pose and fails; waiting until the gyro is
+//! quiet costs a few cycles and saves whole attempts. Why a limit: a robot
+//! stuck (on the ball, against a post, under another robot) would otherwise
+//! thrash forever; after `max_attempts` it pauses, then tries again — lying
+//! still for 30 s is the incapable foul (protocol.md §8).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep, Progress};
+use super::leg_geometry::Side;
+use crate::protocol::{Joints, RobotType};
+
+/// How the body lies, as the world model classifies it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Posture {
+    Upright,
+    /// Tipping over: tilt growing fast, not yet on the ground.
+    Falling,
+    /// Lying face down.
+    FallenFront,
+    /// Lying face up.
+    FallenBack,
+    /// Lying on one side (`side` down).
+    FallenSide {
+        side: Side,
+    },
+}
+
+impl Posture {
+    fn is_lying(self) -> bool {
+        matches!(
+            self,
+            Posture::FallenFront | Posture::FallenBack | Posture::FallenSide { .. }
+        )
+    }
+}
+
+/// Timing and limits of the get-up (`params/getup.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GetUpParams {
+    /// The body counts as still below this angular speed, deg/s.
+    pub still_below_deg_per_s: f64,
+    /// ... for this long before a motion starts, s.
+    pub settle_time: f64,
+    /// Attempts (rises and rolls) before pausing.
+    pub max_attempts: u32,
+    /// Pause after `max_attempts` failed attempts before trying again, s.
+    pub give_up_pause: f64,
+}
+
+/// The built-in copy of `params/getup.toml`.
+pub const DEFAULT_GETUP_TOML: &str = include_str!("../../params/getup.toml");
+
+impl GetUpParams {
+    pub fn load(path: &Path) -> Result<Self, crate::agent::config::ConfigError> {
+        crate::agent::config::load_toml(path)
+    }
+}
+
+/// The four motions of fall handling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GetUpMotions {
+    /// From lying face down to standing.
+    pub front: Motion,
+    /// From lying face up to standing.
+    pub back: Motion,
+    /// From lying on the left side onto the front; played mirrored for the
+    /// right side.
+    pub roll: Motion,
+    /// Held while falling.
+    pub protect: Motion,
+}
+
+/// File names of the motions under `motions/`.
+pub const GETUP_MOTION_FILES: [&str; 4] = [
+    "getup_front.toml",
+    "getup_back.toml",
+    "roll_side.toml",
+    "fall_protect.toml",
+];
+
+const BUILTIN_MOTIONS: [&str; 4] = [
+    include_str!("../../motions/getup_front.toml"),
+    include_str!("../../motions/getup_back.toml"),
+    include_str!("../../motions/roll_side.toml"),
+    include_str!("../../motions/fall_protect.toml"),
+];
+
+impl GetUpMotions {
+    fn from_list(mut list: Vec<Motion>) -> Option<GetUpMotions> {
+        let protect = list.pop()?;
+        let roll = list.pop()?;
+        let back = list.pop()?;
+        let front = list.pop()?;
+        Some(GetUpMotions {
+            front,
+            back,
+            roll,
+            protect,
+        })
+    }
+
+    /// Reads the motions from `dir` (the data folder's `motions/`).
+    pub fn load(dir: &Path) -> Result<GetUpMotions, Vec<String>> {
+        let mut list = Vec::new();
+        let mut problems = Vec::new();
+        for f in GETUP_MOTION_FILES {
+            match Motion::load(&dir.join(f)) {
+                Ok(m) => list.push(m),
+                Err(e) => problems.extend(e),
+            }
+        }
+        if !problems.is_empty() {
+            return Err(problems);
+        }
+        GetUpMotions::from_list(list).ok_or_else(|| vec!["get-up motions missing".to_owned()])
+    }
+
+    /// The crate's own copies (for tools without the data folder).
+    pub fn builtin() -> Result<GetUpMotions, Vec<String>> {
+        let mut list = Vec::new();
+        for (f, text) in GETUP_MOTION_FILES.iter().zip(BUILTIN_MOTIONS) {
+            list.push(Motion::parse(&Path::new("motions").join(f), text)?);
+        }
+        GetUpMotions::from_list(list).ok_or_else(|| vec!["get-up motions missing".to_owned()])
+    }
+}
+
+/// Which get-up motion runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RiseFrom {
+    Front,
+    Back,
+}
+
+/// The fall-handling state. Each variant holds what it needs and nothing
+/// more; [`GetUp::step`] consumes it and returns the next.
+#[derive(Debug, Clone)]
+pub enum GetUp {
+    /// Not fallen: other skills own the joints.
+    Idle,
+    /// Falling: the protective pose.
+    Protecting { player: KeyframePlayer },
+    /// Lying; waiting to be still for `settle_time`.
+    Settling { still_for: f64, attempts: u32 },
+    /// Rolling from a side onto the front.
+    Rolling {
+        player: KeyframePlayer,
+        attempts: u32,
+    },
+    /// Getting up.
+    Rising {
+        player: KeyframePlayer,
+        from: RiseFrom,
+        attempts: u32,
+    },
+    /// Out of attempts: lying still for `give_up_pause`.
+    GaveUp { waited: f64 },
+}
+
+/// What the state machine sees each cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct GetUpInput<'a> {
+    pub posture: Posture,
+    pub body: &'a BodyState,
+    pub robot_type: RobotType,
+    pub dt: f64,
+}
+
+/// Targets for this cycle: `None` in [`GetUp::Idle`] (other skills decide);
+/// while lying between motions, the measured angles (hold still).
+pub type GetUpOutput = Option<PlayerStep>;
+
+fn hold(body: &BodyState) -> PlayerStep {
+    PlayerStep {
+        targets: body.angles,
+        speeds: Joints::default(),
+        progress: Progress::Finished,
+    }
+}
+
+impl GetUp {
+    /// Whether fall handling owns the joints.
+    pub fn is_active(&self) -> bool {
+        !matches!(self, GetUp::Idle)
+    }
+
+    /// One cycle: the next state and this cycle's targets.
+    pub fn step(
+        self,
+        input: &GetUpInput<'_>,
+        motions: &GetUpMotions,
+        params: &GetUpParams,
+    ) -> (GetUp, GetUpOutput) {
+        let body = input.body;
+        let posture = input.posture;
+        let still = body.angular_speed < params.still_below_deg_per_s.to_radians();
+        let play = |mut player: KeyframePlayer| {
+            let out = player.step(input.dt, body);
+            (player, out)
+        };
+        match self {
+            GetUp::Idle => match posture {
+                Posture::Upright => (GetUp::Idle, None),
+                Posture::Falling => {
+                    let (player, out) = play(KeyframePlayer::start(
+                        &motions.protect,
+                        input.robot_type,
+                        false,
+                    ));
+                    (GetUp::Protecting { player }, Some(out))
+                }
+                _ => (
+                    GetUp::Settling {
+                        still_for: 0.0,
+                        attempts: 0,
+                    },
+                    Some(hold(body)),
+                ),
+            },
+            GetUp::Protecting { player } => match posture {
+                Posture::Upright => (GetUp::Idle, None),
+                p if p.is_lying() => (
+                    GetUp::Settling {
+                        still_for: 0.0,
+                        attempts: 0,
+                    },
+                    Some(hold(body)),
+                ),
+                _ => {
+                    let (player, out) = play(player);
+                    (GetUp::Protecting { player }, Some(out))
+                }
+            },
+            GetUp::Settling {
+                still_for,
+                attempts,
+            } => {
+                if posture == Posture::Upright {
+                    return (GetUp::Idle, None);
+                }
+                if attempts >= params.max_attempts {
+                    return (GetUp::GaveUp { waited: 0.0 }, Some(hold(body)));
+                }
+                let still_for = if still { still_for + input.dt } else { 0.0 };
+                if still_for < params.settle_time || !posture.is_lying() {
+                    return (
+                        GetUp::Settling {
+                            still_for,
+                            attempts,
+                        },
+                        Some(hold(body)),
+                    );
+                }
+                let attempts = attempts + 1;
+                let rise = |from: RiseFrom, motion: &Motion| {
+                    let (player, out) =
+                        play(KeyframePlayer::start(motion, input.robot_type, false));
+                    (
+                        GetUp::Rising {
+                            player,
+                            from,
+                            attempts,
+                        },
+                        Some(out),
+                    )
+                };
+                match posture {
+                    Posture::FallenFront => rise(RiseFrom::Front, &motions.front),
+                    Posture::FallenBack => rise(RiseFrom::Back, &motions.back),
+                    Posture::FallenSide { side } => {
+                        let mirrored = side == Side::Right;
+                        let (player, out) = play(KeyframePlayer::start(
+                            &motions.roll,
+                            input.robot_type,
+                            mirrored,
+                        ));
+                        (GetUp::Rolling { player, attempts }, Some(out))
+                    }
+                    // not lying: handled above
+                    Posture::Upright | Posture::Falling => (
+                        GetUp::Settling {
+                            still_for: 0.0,
+                            attempts,
+                        },
+                        Some(hold(body)),
+                    ),
+                }
+            }
+            GetUp::Rolling { player, attempts } => {
+                let (player, out) = play(player);
+                match out.progress {
+                    Progress::Running { .. } => (GetUp::Rolling { player, attempts }, Some(out)),
+                    Progress::Finished | Progress::Aborted { .. } => (
+                        GetUp::Settling {
+                            still_for: 0.0,
+                            attempts,
+                        },
+                        Some(out),
+                    ),
+                }
+            }
+            GetUp::Rising {
+                player,
+                from,
+                attempts,
+            } => {
+                let (player, out) = play(player);
+                match out.progress {
+                    Progress::Running { .. } => (
+                        GetUp::Rising {
+                            player,
+                            from,
+                            attempts,
+                        },
+                        Some(out),
+                    ),
+                    Progress::Finished if posture == Posture::Upright => (GetUp::Idle, Some(out)),
+                    Progress::Finished | Progress::Aborted { .. } => (
+                        GetUp::Settling {
+                            still_for: 0.0,
+                            attempts,
+                        },
+                        Some(out),
+                    ),
+                }
+            }
+            GetUp::GaveUp { waited } => {
+                if posture == Posture::Upright {
+                    return (GetUp::Idle, None);
+                }
+                let waited = waited + input.dt;
+                if waited >= params.give_up_pause {
+                    (
+                        GetUp::Settling {
+                            still_for: 0.0,
+                            attempts: 0,
+                        },
+                        Some(hold(body)),
+                    )
+                } else {
+                    (GetUp::GaveUp { waited }, Some(hold(body)))
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::JointId;
+    use crate::skills::joint_control::CYCLE;
+
+    fn params() -> GetUpParams {
+        toml::from_str(DEFAULT_GETUP_TOML).unwrap()
+    }
+
+    fn body(angular_speed: f64) -> BodyState {
+        BodyState {
+            angles: Joints::from_fn(|_| Some(0.0)),
+            torso_tilt: 0.0,
+            angular_speed,
+        }
+    }
+
+    struct Run {
+        state: GetUp,
+        motions: GetUpMotions,
+        params: GetUpParams,
+    }
+
+    impl Run {
+        fn new() -> Run {
+            Run {
+                state: GetUp::Idle,
+                motions: GetUpMotions::builtin().unwrap(),
+                params: params(),
+            }
+        }
+
+        fn step(&mut self, posture: Posture, body: &BodyState) -> GetUpOutput {
+            let input = GetUpInput {
+                posture,
+                body,
+                robot_type: RobotType::ALL[0],
+                dt: CYCLE,
+            };
+            let state = std::mem::replace(&mut self.state, GetUp::Idle);
+            let (next, out) = state.step(&input, &self.motions, &self.params);
+            self.state = next;
+            out
+        }
+
+        /// Steps until the state is not Settling.
+        fn settle(&mut self, posture: Posture, body: &BodyState) {
+            for _ in 0..1000 {
+                self.step(posture, body);
+                if !matches!(self.state, GetUp::Settling { .. }) {
+                    return;
+                }
+            }
+            panic!("never left Settling");
+        }
+
+        fn finish_motion(&mut self, posture: Posture, body: &BodyState) {
+            for _ in 0..1000 {
+                self.step(posture, body);
+                if !matches!(self.state, GetUp::Rising { .. } | GetUp::Rolling { .. }) {
+                    return;
+                }
+            }
+            panic!("motion never ended");
+        }
+    }
+
+    #[test]
+    fn falling_protects_then_settles_then_rises_from_the_front() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        assert!(r.step(Posture::Upright, &b).is_none());
+        let out = r.step(Posture::Falling, &b).unwrap();
+        assert!(matches!(r.state, GetUp::Protecting { .. }));
+        assert!(out.targets[JointId::LeftKneePitch].is_some());
+        r.step(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::Settling { .. }));
+        r.settle(Posture::FallenFront, &b);
+        assert!(matches!(
+            r.state,
+            GetUp::Rising {
+                from: RiseFrom::Front,
+                attempts: 1,
+                ..
+            }
+        ));
+        // the world reports odd postures during the motion: ignored
+        r.step(Posture::FallenBack, &b);
+        r.finish_motion(Posture::Upright, &b);
+        assert!(matches!(r.state, GetUp::Idle), "{:?}", r.state);
+    }
+
+    #[test]
+    fn waits_until_still() {
+        let mut r = Run::new();
+        let shaking = body(3.0);
+        for _ in 0..200 {
+            r.step(Posture::FallenBack, &shaking);
+        }
+        assert!(matches!(r.state, GetUp::Settling { .. }));
+        r.settle(Posture::FallenBack, &body(0.0));
+        assert!(matches!(
+            r.state,
+            GetUp::Rising {
+                from: RiseFrom::Back,
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn side_rolls_mirrored_for_the_right_side() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        r.step(Posture::FallenSide { side: Side::Right }, &b);
+        r.settle(Posture::FallenSide { side: Side::Right }, &b);
+        match &r.state {
+            GetUp::Rolling { player, attempts } => {
+                assert!(player.is_mirrored());
+                assert_eq!(*attempts, 1);
+            }
+            other => panic!("{other:?}"),
+        }
+        r.finish_motion(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::Settling { attempts: 1, .. }));
+        r.settle(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::Rising { attempts: 2, .. }));
+    }
+
+    #[test]
+    fn gives_up_after_the_limit_then_tries_again() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        let p = r.params;
+        r.step(Posture::FallenFront, &b);
+        for attempt in 1..=p.max_attempts {
+            r.settle(Posture::FallenFront, &b);
+            assert!(
+                matches!(r.state, GetUp::Rising { attempts, .. } if attempts == attempt),
+                "{:?}",
+                r.state
+            );
+            // still lying when the motion ends: a failed attempt
+            r.finish_motion(Posture::FallenFront, &b);
+        }
+        r.step(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::GaveUp { .. }), "{:?}", r.state);
+        let pause_cycles = (p.give_up_pause / CYCLE).ceil() as usize;
+        for _ in 0..pause_cycles + 1 {
+            r.step(Posture::FallenFront, &b);
+        }
+        assert!(
+            matches!(r.state, GetUp::Settling { attempts: 0, .. }),
+            "{:?}",
+            r.state
+        );
+    }
+
+    #[test]
+    fn builtin_motion_files_are_valid_and_end_standing() {
+        let m = GetUpMotions::builtin().unwrap();
+        let stand = crate::skills::stand::StandPose::builtin().targets();
+        for motion in [&m.front, &m.back] {
+            for t in RobotType::ALL {
+                let mut p = KeyframePlayer::start(motion, t, false);
+                let b = body(0.0);
+                let mut last = None;
+                for _ in 0..500 {
+                    let s = p.step(CYCLE, &b);
+                    last = Some(s);
+                    if s.progress == Progress::Finished {
+                        break;
+                    }
+                }
+                let last = last.unwrap();
+                assert_eq!(last.progress, Progress::Finished);
+                // the get-ups end in the stand pose, the base of every skill
+                for j in JointId::ALL {
+                    if let (Some(a), Some(b)) = (last.targets[j], stand[j]) {
+                        assert!((a - b).abs() < 1e-9, "{} {j:?}", motion.name);
+                    }
+                }
+                let d = motion.duration(t);
+                assert!(d > 0.5 && d < 3.0, "{} lasts {d} s", motion.name);
+            }
+        }
+    }
+}
