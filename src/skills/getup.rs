@@ -49,6 +49,36 @@ pub enum Posture {
 }
 
 impl Posture {
+    /// A classification for a world model that has nothing better: from
+    /// the vertical ("up") as seen in the torso frame — the accelerometer
+    /// reads about (0, 0, 9.81) upright and still (protocol.md §4), so its
+    /// direction, filtered, will do. Lying face down the torso's front
+    /// (+x) points at the ground, so up is -x; face up +x; left side down
+    /// up is -y; right side down +y.
+    pub fn classify(up_in_torso: nalgebra::Vector3<f64>, params: &GetUpParams) -> Posture {
+        let norm = up_in_torso.norm();
+        if !(norm.is_finite() && norm > 1e-9) {
+            return Posture::Upright;
+        }
+        let up = up_in_torso / norm;
+        let tilt = up.z.clamp(-1.0, 1.0).acos().to_degrees();
+        if tilt < params.falling_above_deg {
+            Posture::Upright
+        } else if tilt < params.lying_above_deg {
+            Posture::Falling
+        } else if up.x.abs() >= up.y.abs() {
+            if up.x < 0.0 {
+                Posture::FallenFront
+            } else {
+                Posture::FallenBack
+            }
+        } else if up.y < 0.0 {
+            Posture::FallenSide { side: Side::Left }
+        } else {
+            Posture::FallenSide { side: Side::Right }
+        }
+    }
+
     fn is_lying(self) -> bool {
         matches!(
             self,
@@ -69,6 +99,11 @@ pub struct GetUpParams {
     pub max_attempts: u32,
     /// Pause after `max_attempts` failed attempts before trying again, s.
     pub give_up_pause: f64,
+    /// [`Posture::classify`]: tilt from upright above which the body is
+    /// falling, deg ...
+    pub falling_above_deg: f64,
+    /// ... and above which it is lying, deg.
+    pub lying_above_deg: f64,
 }
 
 /// The built-in copy of `params/getup.toml`.
@@ -526,6 +561,23 @@ mod tests {
             "{:?}",
             r.state
         );
+    }
+
+    #[test]
+    fn classifies_postures_from_the_vertical() {
+        use nalgebra::Vector3;
+        let p = params();
+        let c = |x, y, z| Posture::classify(Vector3::new(x, y, z), &p);
+        assert_eq!(c(0.0, 0.0, 9.81), Posture::Upright);
+        assert_eq!(c(0.1, 0.05, 9.8), Posture::Upright);
+        let tilt = (p.falling_above_deg + p.lying_above_deg).to_radians() * 0.5;
+        assert_eq!(c(tilt.sin(), 0.0, tilt.cos()), Posture::Falling);
+        assert_eq!(c(-9.8, 0.3, 0.5), Posture::FallenFront);
+        assert_eq!(c(9.8, -0.3, 0.5), Posture::FallenBack);
+        assert_eq!(c(0.2, -9.8, 0.1), Posture::FallenSide { side: Side::Left });
+        assert_eq!(c(0.2, 9.8, 0.1), Posture::FallenSide { side: Side::Right });
+        assert_eq!(c(0.0, 0.0, 0.0), Posture::Upright);
+        assert_eq!(c(f64::NAN, 0.0, 1.0), Posture::Upright);
     }
 
     #[test]

@@ -966,6 +966,24 @@ joints = { ankle_roll = 20.0 }
     }
 
     #[test]
+    fn every_file_in_motions_passes_the_checker() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("motions");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                if let Err(e) = check_motion_file(&path) {
+                    panic!("{}", e.join("\n"));
+                }
+                n += 1;
+            }
+        }
+        assert!(n >= 4, "{n} motion files");
+        let e = check_motion_file(&dir.join("no_such_motion.toml")).unwrap_err();
+        assert!(e[0].contains("no_such_motion.toml"), "{e:?}");
+    }
+
+    #[test]
     fn a_side_named_twice_is_an_error() {
         let twice = "name = \"t\"\n[[frame]]\nduration = 1.0\njoints = { knee_pitch = -10.0, left_knee_pitch = -20.0 }\n";
         let e = Motion::parse(Path::new("t.toml"), twice).unwrap_err();
