@@ -6,10 +6,12 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use tracing::error;
 
-use nao3d::agent::brain::{BeamFormation, Brain};
+use nao3d::agent::brain::{BeamFormation, Brain, Order};
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
+use nao3d::skills::joint_control::JointControlGains;
 use nao3d::skills::stand::StandPose;
+use nao3d::skills::walk::{WalkCommand, WalkParameterSet};
 
 #[derive(Parser)]
 #[command(
@@ -44,6 +46,11 @@ enum Command {
         /// Sync mode: end every reply with (syn) (for trials and benches).
         #[arg(long)]
         sync: bool,
+        /// Skill testing: walk with this constant command whenever beaming
+        /// is not allowed, instead of playing: "FORWARD,LEFT,TURN" in m/s,
+        /// m/s, deg/s.
+        #[arg(long, value_name = "FWD,LEFT,TURN", value_parser = parse_walk_command)]
+        scripted_walk: Option<WalkCommand>,
         /// Folder with the data files (params/, formations/, motions/).
         #[arg(long, default_value = ".")]
         data: PathBuf,
@@ -53,6 +60,21 @@ enum Command {
         /// A recording folder with server.sexp.
         dir: PathBuf,
     },
+}
+
+fn parse_walk_command(text: &str) -> Result<WalkCommand, String> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [forward, left, turn_deg] if v.iter().all(|x| x.is_finite()) => Ok(WalkCommand {
+            forward,
+            left,
+            turn: turn_deg.to_radians(),
+        }),
+        _ => Err("expected three finite numbers: FORWARD,LEFT,TURN".to_owned()),
+    }
 }
 
 fn init_logging() {
@@ -85,6 +107,7 @@ fn main() -> ExitCode {
             robot_type,
             sync,
             data,
+            scripted_walk,
         } => {
             if !valid_team_name(&team) {
                 error!("--team {team:?}: use 1-15 letters, digits, '_' or '-'");
@@ -107,7 +130,26 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let brain = Brain::new(robot_type, unum, stand, formation);
+            let walk = match WalkParameterSet::load(&data.join("params/walk.toml")) {
+                Ok(w) => w,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let gains = match JointControlGains::load(&data.join("params/joint_control.toml")) {
+                Ok(g) => g,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let mut brain = Brain::new(robot_type, unum, stand, formation)
+                .with_walk_parameters(&walk)
+                .with_joint_control(gains);
+            if let Some(c) = scripted_walk {
+                brain.set_order(Order::Walk(c));
+            }
             let config = PlayerConfig {
                 host,
                 port,

@@ -9,9 +9,21 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use nalgebra::Vector3;
+
 use crate::protocol::{Action, Beam, Joints, Perception, RobotType, Side};
-use crate::skills::joint_control::{velocity_commands, JointControlGains};
+use crate::skills::joint_control::{JointControlGains, JointController};
 use crate::skills::stand::StandPose;
+use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
+
+/// What the player is told to do, by strategy or by a bench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Order {
+    /// Stand still (finishing a step under way).
+    Stand,
+    /// Walk with this command, robot frame.
+    Walk(WalkCommand),
+}
 
 /// Kick-off positions (own-team frame) by unum, from `formations/beam.toml`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -74,11 +86,15 @@ pub struct Brain {
     side: Option<Side>,
     play_mode: String,
     joint_angles: Joints<Option<f64>>,
-    stand: Joints<Option<f64>>,
-    gains: JointControlGains,
+    gyro: Option<Vector3<f64>>,
+    stand: StandPose,
+    controller: JointController,
+    walk: WalkSkill,
     formation: BeamFormation,
     beamed_in_mode: bool,
     action: Action,
+    order: Order,
+    orders: Option<tokio::sync::watch::Receiver<Order>>,
 }
 
 impl Brain {
@@ -88,6 +104,11 @@ impl Brain {
         stand: StandPose,
         formation: BeamFormation,
     ) -> Brain {
+        let walk = WalkSkill::new(
+            WalkParameterSet::builtin().for_type(robot_type).clone(),
+            robot_type,
+            &stand,
+        );
         Brain {
             robot_type,
             requested_unum: unum,
@@ -95,12 +116,45 @@ impl Brain {
             side: None,
             play_mode: String::new(),
             joint_angles: Joints::default(),
-            stand: stand.targets(),
-            gains: JointControlGains::default(),
+            gyro: None,
+            stand,
+            controller: JointController::new(robot_type, JointControlGains::builtin()),
+            walk,
             formation,
             beamed_in_mode: false,
             action: Action::default(),
+            order: Order::Stand,
+            orders: None,
         }
+    }
+
+    /// Uses these walk parameters (from the data folder) instead of the
+    /// built-in copy.
+    pub fn with_walk_parameters(mut self, set: &WalkParameterSet) -> Brain {
+        self.walk = WalkSkill::new(
+            set.for_type(self.robot_type).clone(),
+            self.robot_type,
+            &self.stand,
+        );
+        self
+    }
+
+    /// Uses these joint-controller gains.
+    pub fn with_joint_control(mut self, gains: JointControlGains) -> Brain {
+        self.controller = JointController::new(self.robot_type, gains);
+        self
+    }
+
+    /// Takes orders from a channel (benches, trials) instead of strategy.
+    pub fn with_orders(mut self, orders: tokio::sync::watch::Receiver<Order>) -> Brain {
+        self.order = *orders.borrow();
+        self.orders = Some(orders);
+        self
+    }
+
+    /// Sets a fixed order (tests, scripted players).
+    pub fn set_order(&mut self, order: Order) {
+        self.order = order;
     }
 
     /// Our unum and side, once the server has told them.
@@ -113,6 +167,9 @@ impl Brain {
     }
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
+        if p.gyro.is_some() {
+            self.gyro = p.gyro;
+        }
         for (j, a) in p.joints.iter() {
             if a.is_some() {
                 self.joint_angles[j] = *a;
@@ -144,13 +201,17 @@ impl Brain {
 
     /// Appends this cycle's effector commands.
     pub fn act(&mut self, out: &mut String) {
-        self.action.joint_speeds = velocity_commands(
-            self.robot_type,
-            self.gains,
-            &self.joint_angles,
-            &self.stand,
-            None,
-        );
+        if let Some(rx) = &self.orders {
+            self.order = *rx.borrow();
+        }
+        let request = match self.order {
+            Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
+            _ => WalkRequest::Stand,
+        };
+        let walk = self.walk.step(request, self.gyro);
+        self.action.joint_speeds = self
+            .controller
+            .step(&self.joint_angles, &walk.targets, None);
         self.action.beam = None;
         if self.beam_allowed() && !self.beamed_in_mode && self.identity().is_some() {
             let unum = self.unum.unwrap_or(self.requested_unum);
@@ -222,5 +283,40 @@ mod tests {
         // the knee bends (negative), the head is already at its target
         assert!(out.contains("(lle4 -"), "{out}");
         assert!(out.contains("(he1 0)"), "{out}");
+    }
+
+    #[test]
+    fn walks_only_outside_the_beam_modes() {
+        let mut b = brain();
+        b.set_order(Order::Walk(WalkCommand {
+            forward: 0.3,
+            left: 0.0,
+            turn: 0.0,
+        }));
+        let angles = "(HJ (n llj1) (ax 0.00))(HJ (n llj2) (ax 0.00))(HJ (n llj3) (ax 0.00))(HJ (n llj4) (ax 0.00))(HJ (n llj5) (ax 0.00))(HJ (n llj6) (ax 0.00))(HJ (n rlj1) (ax 0.00))(HJ (n rlj2) (ax 0.00))(HJ (n rlj3) (ax 0.00))(HJ (n rlj4) (ax 0.00))(HJ (n rlj5) (ax 0.00))(HJ (n rlj6) (ax 0.00))";
+        b.perceive(
+            &parse(
+                format!("(GS (unum 3) (team left) (t 0.00) (pm BeforeKickOff)){angles}").as_bytes(),
+            )
+            .unwrap(),
+        );
+        let mut out = String::new();
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Standing
+        );
+        b.perceive(&parse(b"(GS (t 1.00) (pm PlayOn))").unwrap());
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Walking
+        );
     }
 }

@@ -132,7 +132,7 @@ impl LegAngles {
         for (v, j) in self.to_array().into_iter().zip(side.leg_joints()) {
             let (lo, hi) = j.range();
             let excess = (lo - v).max(v - hi);
-            if excess > RANGE_SLACK && worst.map_or(true, |(_, _, e)| excess > e) {
+            if excess > RANGE_SLACK && worst.is_none_or(|(_, _, e)| excess > e) {
                 worst = Some((j, v, excess));
             }
         }

@@ -9,7 +9,9 @@ pub mod engine;
 pub mod footsteps;
 pub mod parameters;
 pub mod preview;
+pub mod skill;
 
 pub use engine::{WalkEngine, WalkMode, WalkOutput, WalkRequest};
 pub use footsteps::{Foot, WalkCommand};
 pub use parameters::{WalkParameterSet, WalkParameters};
+pub use skill::{WalkSkill, WalkTargets};

@@ -1,0 +1,162 @@
+//! The walk as a skill: the engine's foot poses through the leg inverse
+//! kinematics into joint targets, with the arm swing and gyro balance
+//! feedback on top. Input: the request and the torso's angular velocity;
+//! output: joint targets for the joint controller.
+
+use nalgebra::{Isometry3, Translation3, Vector3};
+
+use super::engine::{WalkEngine, WalkOutput, WalkRequest};
+use super::parameters::WalkParameters;
+use crate::protocol::{JointId, Joints, RobotType};
+use crate::skills::joint_control::CYCLE;
+use crate::skills::leg_geometry::LegGeometry;
+use crate::skills::leg_kinematics::{solve_legs, FootPose, YawPriority};
+use crate::skills::stand::StandPose;
+
+/// The walk's joint targets for one cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkTargets {
+    pub targets: Joints<Option<f64>>,
+    pub output: WalkOutput,
+    /// Whether the leg IK had to clamp a pose it could not reach.
+    pub clamped: bool,
+}
+
+/// Engine + IK + feedback.
+#[derive(Debug, Clone)]
+pub struct WalkSkill {
+    engine: WalkEngine,
+    geometry: LegGeometry,
+    arms: Joints<Option<f64>>,
+    last_legs: Option<Joints<Option<f64>>>,
+}
+
+/// The foot frame of the IK (below the ankle) from a sole-centre pose.
+fn foot_frame(sole_centre: &Isometry3<f64>, geometry: &LegGeometry) -> FootPose {
+    let origin = sole_centre * Translation3::new(-geometry.sole_centre_x, 0.0, 0.0);
+    FootPose {
+        position: origin.translation.vector,
+        rotation: origin.rotation.to_rotation_matrix(),
+    }
+}
+
+impl WalkSkill {
+    pub fn new(params: WalkParameters, robot_type: RobotType, stand: &StandPose) -> WalkSkill {
+        let stand_targets = stand.targets();
+        let arms = Joints::from_fn(|j| {
+            let name = j.effector_name();
+            if name.contains("ae") || name.starts_with("he") {
+                stand_targets[j]
+            } else {
+                None
+            }
+        });
+        WalkSkill {
+            engine: WalkEngine::new(params, CYCLE),
+            geometry: LegGeometry::for_type(robot_type),
+            arms,
+            last_legs: None,
+        }
+    }
+
+    pub fn engine(&self) -> &WalkEngine {
+        &self.engine
+    }
+
+    /// One cycle: `gyro` is the torso's angular velocity (torso frame,
+    /// rad/s), when known.
+    pub fn step(&mut self, request: WalkRequest, gyro: Option<Vector3<f64>>) -> WalkTargets {
+        let output = self.engine.step(request);
+        let p = self.engine.parameters();
+        let left = foot_frame(&output.left_foot_in_torso, &self.geometry);
+        let right = foot_frame(&output.right_foot_in_torso, &self.geometry);
+        let (mut legs, clamped) = match solve_legs(&self.geometry, &left, &right, YawPriority::Mean)
+        {
+            Ok(s) => (s.targets(), false),
+            // out of reach: hold the last reachable legs (the plan stays
+            // within reach in normal use; a test checks it for every type)
+            Err(e) => {
+                tracing::debug!("walk IK: {e}");
+                (self.last_legs.unwrap_or_default(), true)
+            }
+        };
+        // gyro feedback: lean against the measured rotation on the support
+        // side (ankle pitch against pitching, hip roll against rolling)
+        if let Some(g) = gyro {
+            let pitch = p.gyro_ankle_pitch_gain * g.y;
+            let roll = p.gyro_hip_roll_gain * g.x;
+            for j in [JointId::LeftAnklePitch, JointId::RightAnklePitch] {
+                legs[j] = legs[j].map(|a| a - pitch);
+            }
+            for j in [JointId::LeftHipRoll, JointId::RightHipRoll] {
+                legs[j] = legs[j].map(|a| a - roll);
+            }
+        }
+        self.last_legs = Some(legs);
+        let mut targets = Joints::from_fn(|j| legs[j].or(self.arms[j]));
+        targets[JointId::LeftShoulderPitch] =
+            self.arms[JointId::LeftShoulderPitch].map(|a| a + output.left_arm_swing);
+        targets[JointId::RightShoulderPitch] =
+            self.arms[JointId::RightShoulderPitch].map(|a| a + output.right_arm_swing);
+        WalkTargets {
+            targets,
+            output,
+            clamped,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::skills::leg_geometry::Side;
+    use crate::skills::leg_kinematics::foot_pose;
+    use crate::skills::leg_kinematics::LegAngles;
+    use crate::skills::walk::footsteps::WalkCommand;
+    use crate::skills::walk::parameters::WalkParameterSet;
+
+    #[test]
+    fn ik_targets_reproduce_the_planned_feet_for_every_type() {
+        let set = WalkParameterSet::builtin();
+        for t in RobotType::ALL {
+            let mut skill = WalkSkill::new(set.for_type(t).clone(), t, &StandPose::builtin());
+            let cmd = WalkCommand {
+                forward: 0.3,
+                left: 0.05,
+                turn: 0.3,
+            };
+            for k in 0..200 {
+                let out = skill.step(WalkRequest::Walk(cmd), None);
+                assert!(
+                    !out.clamped,
+                    "type {} cycle {k}: a planned pose is out of reach",
+                    t.id()
+                );
+                let angles = out.targets.map(|_, v| v.unwrap_or(0.0));
+                for (side, planned) in [
+                    (Side::Left, out.output.left_foot_in_torso),
+                    (Side::Right, out.output.right_foot_in_torso),
+                ] {
+                    let reached = foot_pose(
+                        &skill.geometry,
+                        side,
+                        &LegAngles::from_joints(side, &angles),
+                    );
+                    let want = foot_frame(&planned, &skill.geometry);
+                    let err = (reached.position - want.position).norm();
+                    assert!(
+                        err < 1e-3,
+                        "type {} cycle {k} {side:?}: {err} m off",
+                        t.id()
+                    );
+                }
+                for j in JointId::ALL {
+                    if let Some(v) = out.targets[j] {
+                        let (lo, hi) = j.range();
+                        assert!(v >= lo - 1e-6 && v <= hi + 1e-6, "{j:?} = {v}");
+                    }
+                }
+            }
+        }
+    }
+}
