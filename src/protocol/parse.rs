@@ -171,6 +171,10 @@ fn fast_decimal(i: &[u8]) -> Option<(f64, usize)> {
         if !c.is_ascii_digit() {
             break;
         }
+        if k - start == 15 {
+            // more digits than the fast path holds exactly
+            return None;
+        }
         mantissa = mantissa * 10 + u64::from(c - b'0');
         k += 1;
     }
@@ -641,6 +645,16 @@ mod tests {
         let e = parse(b"(time (now 1.0))(GYR (n torso) (rt 1 2 x))").unwrap_err();
         assert_eq!(e.offset, 39);
         assert_eq!(e.what, "expected a finite number");
+    }
+
+    #[test]
+    fn long_numbers_take_the_general_path() {
+        // found by cargo fuzz: 20+ digits overflowed the fast path's mantissa
+        let p = parse(b"(time (now 123456789012345678901234567890))").unwrap();
+        assert_eq!(p.time, Some(1.2345678901234568e29));
+        let p = parse(b"(time (now 0.1234567890123456789))").unwrap();
+        assert_eq!(p.time, Some(0.1234567890123456789));
+        assert!(parse(b"(time (now 1234567890123456789012345678901234567890e300))").is_err());
     }
 
     #[test]
