@@ -1,5 +1,214 @@
 //! What the team knows: body state, self-localization, ball, other players
 //! and the game, built from [`crate::protocol::Perception`]s. Never sees
 //! bytes or sockets.
+//!
+//! One concept a file: [`robot_model`] (the five bodies as data),
+//! [`kinematics`] (full-body forward kinematics), [`body`] (joints, IMU
+//! orientation filter, feet, fallen state), [`localization`] (camera and
+//! torso pose in the team frame), [`ball`], [`players`], [`game`] (play
+//! modes in our terms, side, score, heard messages) and [`field`]
+//! (geometry). [`World::update`] runs them in that order once a message.
+//!
+//! Frames: the team frame has the own goal at -x (protocol.md §6); the
+//! torso frame is x forward, y left, z up.
+//!
+//! The training-only `mypos`/`myorien`/`ballpos` entries
+//! ([`crate::protocol::TrainingTruth`]) are never read here.
 
+pub mod ball;
+pub mod body;
 pub mod field;
+pub mod game;
+pub mod kinematics;
+pub mod localization;
+pub mod players;
+pub mod robot_model;
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use self::ball::{Ball, BallMeasurement};
+use self::body::{Body, FALLEN_HEAD_HEIGHT};
+use self::game::Game;
+use self::kinematics::Pose;
+use self::localization::{heading, Localizer, Observations};
+use self::players::Players;
+use self::robot_model::{Body as BodyId, RobotModel};
+use crate::protocol::{Perception, RobotType, Side};
+
+/// What the world is told up front (a live player knows all of it; replay
+/// reads it from `meta.json` when there is one).
+#[derive(Debug, Clone, Default)]
+pub struct WorldConfig {
+    pub robot_type: Option<RobotType>,
+    pub team_name: Option<String>,
+    pub unum: Option<u8>,
+    /// Used until the server's GS says the side.
+    pub side: Option<Side>,
+}
+
+/// Everything the team knows after the last perception.
+#[derive(Debug, Clone)]
+pub struct World {
+    pub body: Body,
+    pub localizer: Localizer,
+    pub ball: Ball,
+    pub players: Players,
+    pub game: Game,
+    /// Simulator time of the last perception, s.
+    pub time: Option<f64>,
+    /// Whether the last perception carried vision.
+    pub had_vision: bool,
+    /// Marks (landmarks + lines) in the last vision message.
+    pub marks: usize,
+    /// Foot positions of the last cycle in the torso frame, for odometry.
+    last_feet: [Vector3<f64>; 2],
+    last_torso_rot: Matrix3<f64>,
+    /// Head centre over the ground, m (vision when fresh, else kinematics).
+    pub head_height: f64,
+    pub fallen: bool,
+}
+
+impl World {
+    pub fn new(config: WorldConfig) -> World {
+        let t = config.robot_type.unwrap_or(RobotType::ALL[0]);
+        let body = Body::new(RobotModel::new(t));
+        let mut game = Game {
+            side: config.side,
+            unum: config.unum,
+            team_name: config.team_name,
+            ..Game::default()
+        };
+        game.heard.clear();
+        let feet = [
+            body.part(BodyId::LeftFoot).pos,
+            body.part(BodyId::RightFoot).pos,
+        ];
+        let head_height = body.head_height;
+        World {
+            body,
+            localizer: Localizer::default(),
+            ball: Ball::default(),
+            players: Players::default(),
+            game,
+            time: None,
+            had_vision: false,
+            marks: 0,
+            last_feet: feet,
+            last_torso_rot: Matrix3::identity(),
+            head_height,
+            fallen: false,
+        }
+    }
+
+    /// Takes in one perception.
+    pub fn update(&mut self, p: &Perception) {
+        if p.time.is_some() {
+            self.time = p.time;
+        }
+        self.game.update(p.game_state.as_ref(), &p.heard);
+        self.body.update(p);
+        self.predict_pose();
+        self.ball.predict(self.time);
+        self.had_vision = p.vision.is_some();
+        let mut vision_height = None;
+        if let Some(v) = &p.vision {
+            let side = self.game.side_or_left();
+            let obs = Observations::from_vision(v, side);
+            self.marks = obs.marks();
+            let cam_t = *self.body.camera_in_torso();
+            if let Some(sol) = self.localizer.correct(&obs, &cam_t, self.time) {
+                let torso_rot = sol.pose.rot * cam_t.rot.transpose();
+                let q = UnitQuaternion::from_matrix(&torso_rot);
+                self.body.correct_orientation(&q, 1.0);
+                self.last_torso_rot = self.body.orientation.rotation();
+                if sol.rows >= 8 {
+                    vision_height = Some(sol.pose.pos.z);
+                }
+            }
+            if self.localizer.valid {
+                let camera = self.localizer.camera;
+                if let Some(b) = v
+                    .ball
+                    .filter(|b| b.distance.is_finite() && b.distance > 0.0)
+                {
+                    self.observe_ball(&camera, &b);
+                }
+                let now = self.time.unwrap_or(0.0);
+                let unum = self.game.unum;
+                let team = self.game.team_name.clone();
+                self.players
+                    .observe(&v.players, &camera, team.as_deref(), unum, now);
+            }
+        }
+        self.head_height = vision_height.unwrap_or(self.body.head_height);
+        let margin = 0.01;
+        self.fallen = if self.fallen {
+            self.head_height < FALLEN_HEAD_HEIGHT + margin
+        } else {
+            self.head_height < FALLEN_HEAD_HEIGHT - margin
+        };
+    }
+
+    /// Leg odometry and IMU: carries the torso pose one cycle.
+    fn predict_pose(&mut self) {
+        let rot = self.body.orientation.rotation();
+        let feet = [
+            self.body.part(BodyId::LeftFoot).pos,
+            self.body.part(BodyId::RightFoot).pos,
+        ];
+        let loads = [self.body.foot_load(true), self.body.foot_load(false)];
+        let support = if loads[0] >= loads[1] { 0 } else { 1 };
+        let step = (loads[support] > 1.0)
+            .then(|| self.last_torso_rot * self.last_feet[support] - rot * feet[support]);
+        let turn = self.body.last_rotation.angle();
+        let cam_t = *self.body.camera_in_torso();
+        self.localizer.predict(&rot, step, turn, &cam_t);
+        if step.is_some() || self.body.fallen {
+            self.localizer
+                .set_torso_height(self.body.torso_height, &rot, &cam_t);
+        }
+        self.last_feet = feet;
+        self.last_torso_rot = rot;
+    }
+
+    fn observe_ball(&mut self, camera: &Pose, b: &crate::protocol::Polar) {
+        let c = b.to_camera_cartesian();
+        let pos = camera.transform(&c);
+        let d = b.distance;
+        // Bearing noise plus what the pose is likely off by.
+        let sigma = (0.0026 * d).hypot(0.01 + 0.004 * d);
+        let cam_t = self.body.camera_in_torso();
+        self.ball.observe(
+            &BallMeasurement {
+                pos,
+                sigma,
+                relative: cam_t.transform(&c),
+            },
+            self.time,
+        );
+    }
+
+    /// The camera's position in the team frame, when known.
+    pub fn camera_position(&self) -> Option<Vector3<f64>> {
+        self.localizer.valid.then_some(self.localizer.camera.pos)
+    }
+
+    /// Heading of the camera's forward axis in the team frame, radians.
+    pub fn camera_heading(&self) -> Option<f64> {
+        self.localizer
+            .valid
+            .then(|| heading(&self.localizer.camera.rot))
+    }
+
+    /// Torso centre in the team frame, when known.
+    pub fn torso_position(&self) -> Option<Vector3<f64>> {
+        self.localizer.valid.then_some(self.localizer.torso_pos)
+    }
+
+    /// Heading of the torso's forward axis in the team frame, radians.
+    pub fn torso_heading(&self) -> Option<f64> {
+        self.localizer
+            .valid
+            .then(|| heading(&self.body.orientation.rotation()))
+    }
+}

@@ -1,0 +1,245 @@
+//! The game: play mode in the team's own terms (our kick-off, their kick-in,
+//! ...), side, game time, score, and heard messages.
+//!
+//! The server names play modes by absolute side (`KickOff_Left`,
+//! `corner_kick_right`, ...; protocol.md §8) and never flips them for the
+//! right team; [`PlayMode::from_server`] turns them into "ours"/"theirs".
+
+use smallvec::SmallVec;
+
+use crate::protocol::{GameStateInfo, Heard, HeardFrom, Side};
+
+/// Which team a set piece or goal belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Team {
+    Us,
+    Them,
+}
+
+/// Play modes in the team's own terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlayMode {
+    BeforeKickOff,
+    PlayOn,
+    GameOver,
+    KickOff(Team),
+    KickIn(Team),
+    CornerKick(Team),
+    GoalKick(Team),
+    Offside(Team),
+    /// `Goal(Us)`: we scored.
+    Goal(Team),
+    FreeKick(Team),
+    DirectFreeKick(Team),
+    Pass(Team),
+    /// A name this table does not know.
+    Unknown,
+}
+
+impl PlayMode {
+    /// The server's absolute name seen by a team playing on `side`.
+    pub fn from_server(name: &str, side: Side) -> PlayMode {
+        let (base, owner) = match name.rsplit_once('_') {
+            Some((b, s)) if s.eq_ignore_ascii_case("left") => (b, Some(Side::Left)),
+            Some((b, s)) if s.eq_ignore_ascii_case("right") => (b, Some(Side::Right)),
+            _ => (name, None),
+        };
+        let team = owner.map(|o| if o == side { Team::Us } else { Team::Them });
+        match (base, team) {
+            ("BeforeKickOff", None) => PlayMode::BeforeKickOff,
+            ("PlayOn", None) => PlayMode::PlayOn,
+            ("GameOver", None) => PlayMode::GameOver,
+            ("KickOff", Some(t)) => PlayMode::KickOff(t),
+            ("KickIn", Some(t)) => PlayMode::KickIn(t),
+            ("corner_kick", Some(t)) => PlayMode::CornerKick(t),
+            ("goal_kick", Some(t)) => PlayMode::GoalKick(t),
+            ("offside", Some(t)) => PlayMode::Offside(t),
+            ("Goal", Some(t)) => PlayMode::Goal(t),
+            ("free_kick", Some(t)) => PlayMode::FreeKick(t),
+            ("direct_free_kick", Some(t)) => PlayMode::DirectFreeKick(t),
+            ("pass", Some(t)) => PlayMode::Pass(t),
+            _ => PlayMode::Unknown,
+        }
+    }
+
+    /// A short name: `our_kick_off`, `their_kick_in`, `play_on`, ...
+    pub fn name(self) -> &'static str {
+        use PlayMode::*;
+        use Team::*;
+        match self {
+            BeforeKickOff => "before_kick_off",
+            PlayOn => "play_on",
+            GameOver => "game_over",
+            KickOff(Us) => "our_kick_off",
+            KickOff(Them) => "their_kick_off",
+            KickIn(Us) => "our_kick_in",
+            KickIn(Them) => "their_kick_in",
+            CornerKick(Us) => "our_corner_kick",
+            CornerKick(Them) => "their_corner_kick",
+            GoalKick(Us) => "our_goal_kick",
+            GoalKick(Them) => "their_goal_kick",
+            Offside(Us) => "our_offside",
+            Offside(Them) => "their_offside",
+            Goal(Us) => "our_goal",
+            Goal(Them) => "their_goal",
+            FreeKick(Us) => "our_free_kick",
+            FreeKick(Them) => "their_free_kick",
+            DirectFreeKick(Us) => "our_direct_free_kick",
+            DirectFreeKick(Them) => "their_direct_free_kick",
+            Pass(Us) => "our_pass",
+            Pass(Them) => "their_pass",
+            Unknown => "unknown",
+        }
+    }
+
+    /// Whether beaming is allowed (protocol.md §7).
+    pub fn allows_beam(self) -> bool {
+        matches!(self, PlayMode::BeforeKickOff | PlayMode::Goal(_))
+    }
+}
+
+/// A heard message, owned (the perception's strings borrow the message).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeardMessage {
+    pub team: String,
+    /// Game time of the message, s.
+    pub time: f64,
+    /// `None` when this agent said it; else the bearing to the speaker in
+    /// the team frame, radians.
+    pub direction: Option<f64>,
+    pub message: String,
+    /// Whether the speaker is on our team (when our name is known).
+    pub ours: Option<bool>,
+}
+
+/// The game as the team sees it.
+#[derive(Debug, Clone, Default)]
+pub struct Game {
+    /// Known from the first GS after init (or configuration).
+    pub side: Option<Side>,
+    pub unum: Option<u8>,
+    pub team_name: Option<String>,
+    /// The server's absolute play-mode name.
+    pub server_play_mode: String,
+    pub game_time: Option<f64>,
+    pub score_left: u32,
+    pub score_right: u32,
+    /// Messages heard in the last update.
+    pub heard: SmallVec<[HeardMessage; 4]>,
+}
+
+impl Game {
+    pub fn update(&mut self, gs: Option<&GameStateInfo>, heard: &[Heard]) {
+        if let Some(gs) = gs {
+            self.side = gs.side.or(self.side);
+            self.unum = gs.unum.or(self.unum);
+            if let Some(pm) = gs.play_mode {
+                if pm != self.server_play_mode {
+                    self.server_play_mode.clear();
+                    self.server_play_mode.push_str(pm);
+                }
+            }
+            self.game_time = gs.game_time.or(self.game_time);
+            self.score_left = gs.score_left.unwrap_or(self.score_left);
+            self.score_right = gs.score_right.unwrap_or(self.score_right);
+        }
+        self.heard.clear();
+        for h in heard {
+            // Our own words name our team: learn it when not configured.
+            if h.from == HeardFrom::Myself && self.team_name.is_none() {
+                self.team_name = Some(h.team.to_string());
+            }
+            self.heard.push(HeardMessage {
+                team: h.team.to_string(),
+                time: h.time,
+                direction: match h.from {
+                    HeardFrom::Myself => None,
+                    HeardFrom::Direction(d) => Some(d),
+                },
+                message: h.message.to_string(),
+                ours: self.team_name.as_deref().map(|t| t == h.team),
+            });
+        }
+    }
+
+    /// The side, left until the server says otherwise.
+    pub fn side_or_left(&self) -> Side {
+        self.side.unwrap_or(Side::Left)
+    }
+
+    pub fn play_mode(&self) -> Option<PlayMode> {
+        (!self.server_play_mode.is_empty())
+            .then(|| PlayMode::from_server(&self.server_play_mode, self.side_or_left()))
+    }
+
+    /// (ours, theirs).
+    pub fn score(&self) -> (u32, u32) {
+        match self.side_or_left() {
+            Side::Left => (self.score_left, self.score_right),
+            Side::Right => (self.score_right, self.score_left),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn play_modes_in_our_terms() {
+        assert_eq!(
+            PlayMode::from_server("KickOff_Left", Side::Left),
+            PlayMode::KickOff(Team::Us)
+        );
+        assert_eq!(
+            PlayMode::from_server("KickOff_Left", Side::Right),
+            PlayMode::KickOff(Team::Them)
+        );
+        assert_eq!(
+            PlayMode::from_server("corner_kick_right", Side::Right).name(),
+            "our_corner_kick"
+        );
+        assert_eq!(
+            PlayMode::from_server("Goal_Right", Side::Left),
+            PlayMode::Goal(Team::Them)
+        );
+        assert_eq!(
+            PlayMode::from_server("PlayOn", Side::Right),
+            PlayMode::PlayOn
+        );
+        assert_eq!(
+            PlayMode::from_server("KickOff", Side::Right),
+            PlayMode::Unknown
+        );
+        assert_eq!(
+            PlayMode::from_server("bogus_left", Side::Right),
+            PlayMode::Unknown
+        );
+    }
+
+    #[test]
+    fn score_and_heard() {
+        let mut g = Game::default();
+        let gs = GameStateInfo {
+            side: Some(Side::Right),
+            score_left: Some(2),
+            score_right: Some(1),
+            play_mode: Some("KickIn_Left"),
+            ..Default::default()
+        };
+        let heard = [Heard {
+            team: "Away",
+            time: 3.0,
+            from: HeardFrom::Myself,
+            message: "hi",
+        }];
+        g.update(Some(&gs), &heard);
+        assert_eq!(g.score(), (1, 2));
+        assert_eq!(g.play_mode(), Some(PlayMode::KickIn(Team::Them)));
+        assert_eq!(g.team_name.as_deref(), Some("Away"));
+        assert_eq!(g.heard[0].direction, None);
+        assert_eq!(g.heard[0].ours, Some(true));
+    }
+}
