@@ -58,6 +58,8 @@ const SIGMA_FLOOR: f64 = 0.004;
 /// |y/x| = tan 60 or |z/x| = tan 60 in the camera frame. A little under it,
 /// to allow for the bearing noise.
 const CLIP_TAN: f64 = 1.70; // tan(59.55 deg)
+/// A landmark residual beyond this many sigmas means a wrong pose.
+pub const BAD_LANDMARK: f64 = 6.0;
 /// Huber threshold, in sigmas.
 const HUBER: f64 = 2.5;
 
@@ -181,6 +183,8 @@ pub struct Solution {
     pub rows: usize,
     /// Landmarks and line points that agree with the estimate.
     pub inliers: usize,
+    /// Landmarks that miss their place by more than [`BAD_LANDMARK`] sigmas.
+    pub bad_landmarks: usize,
     /// Line segments matched to a model line.
     pub matched_lines: usize,
 }
@@ -202,6 +206,7 @@ struct Normal {
     cost: f64,
     rows: usize,
     inliers: usize,
+    bad_landmarks: usize,
 }
 
 impl Normal {
@@ -212,12 +217,13 @@ impl Normal {
             cost: 0.0,
             rows: 0,
             inliers: 0,
+            bad_landmarks: 0,
         }
     }
 
     /// Adds a whitened residual block `r` (k rows) with Jacobian rows `j`,
     /// Huber-weighted on the block's norm.
-    fn add<const K: usize>(&mut self, j: &[Vector6<f64>; K], r: &[f64; K]) {
+    fn add<const K: usize>(&mut self, j: &[Vector6<f64>; K], r: &[f64; K]) -> f64 {
         let n2: f64 = r.iter().map(|x| x * x).sum();
         let n = n2.sqrt();
         let w = if n <= HUBER { 1.0 } else { HUBER / n };
@@ -234,6 +240,7 @@ impl Normal {
             2.0 * HUBER * n - HUBER * HUBER
         };
         self.rows += K;
+        n
     }
 }
 
@@ -250,11 +257,11 @@ fn whitener3(cov: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     l.try_inverse()
 }
 
-fn add_point(nrm: &mut Normal, pose: &Pose, p: &SeenPoint, target: &Vector3<f64>) {
+fn add_point(nrm: &mut Normal, pose: &Pose, p: &SeenPoint, target: &Vector3<f64>) -> f64 {
     let v = pose.rot * p.cam;
     let e = v + pose.pos - target;
     let Some(w) = whitener3(&p.covariance(&pose.rot)) else {
-        return;
+        return 0.0;
     };
     let mut j = [Vector6::zeros(); 3];
     let mut r = [0.0; 3];
@@ -263,7 +270,7 @@ fn add_point(nrm: &mut Normal, pose: &Pose, p: &SeenPoint, target: &Vector3<f64>
         j[k] = skew_rows(&v, &wk);
         r[k] = wk.dot(&e);
     }
-    nrm.add(&j, &r);
+    nrm.add(&j, &r)
 }
 
 /// Horizontal distance of `(x, y)` to a segment, clamped to its ends.
@@ -341,9 +348,10 @@ const LINE_GATE: f64 = 2.0;
 fn build(obs: &Observations, pose: &Pose, prior: Option<&PosePrior>) -> Normal {
     let mut nrm = Normal::new();
     for lm in &obs.landmarks {
-        add_point(&mut nrm, pose, &lm.point, &lm.world);
+        if add_point(&mut nrm, pose, &lm.point, &lm.world) > BAD_LANDMARK {
+            nrm.bad_landmarks += 1;
+        }
     }
-    let mut matched = 0;
     for s in &obs.lines {
         let Some((i, c)) = associate(pose, s) else {
             continue;
@@ -351,16 +359,16 @@ fn build(obs: &Observations, pose: &Pose, prior: Option<&PosePrior>) -> Normal {
         if c > LINE_GATE {
             continue;
         }
-        matched += 1;
         let l = &LINES[i];
         for p in [&s.a, &s.b] {
             match line_end_for(pose, p, l) {
-                Some(end) => add_point(&mut nrm, pose, p, &end),
+                Some(end) => {
+                    add_point(&mut nrm, pose, p, &end);
+                }
                 None => add_line_point(&mut nrm, pose, p, l),
             }
         }
     }
-    let _ = matched;
     if let Some(pr) = prior {
         let r_rot = rotation_log(&(pose.rot * pr.pose.rot.transpose()));
         let r = Vector6::new(
@@ -431,6 +439,7 @@ pub fn solve(
         cost: nrm.cost,
         rows: nrm.rows,
         inliers: nrm.inliers,
+        bad_landmarks: nrm.bad_landmarks,
         matched_lines,
     })
 }
@@ -655,13 +664,16 @@ impl Localizer {
         self.camera.pos = self.torso_pos + torso_rot * camera_in_torso.pos;
     }
 
-    /// Takes in one vision message. Returns the accepted solution, after
-    /// which the caller moves the torso orientation to
+    /// Takes in one vision message. `up_hints` are guesses of the world's
+    /// up direction in the camera frame besides the tracked one (from the
+    /// accelerometer), for a fresh start. Returns the accepted solution,
+    /// after which the caller moves the torso orientation to
     /// `camera.rot * camera_in_torso.rot^T`.
     pub fn correct(
         &mut self,
         obs: &Observations,
         camera_in_torso: &Pose,
+        up_hints: &[Vector3<f64>],
         now: Option<f64>,
     ) -> Option<Solution> {
         let mut best: Option<Solution> = None;
@@ -672,26 +684,25 @@ impl Localizer {
             };
             best = solve(obs, self.camera, Some(&prior), 6);
         }
-        let doubtful = best.is_none_or(|s| s.normalized_cost() > DOUBT_COST);
+        let doubtful = best.is_none_or(|s| !s.consistent(DOUBT_COST));
         if doubtful {
-            if let Some(fresh) = self.fresh_solve(obs) {
+            let mut ups: SmallVec<[Vector3<f64>; 4]> = SmallVec::new();
+            ups.push(self.camera.rot.transpose() * Vector3::z());
+            ups.extend(up_hints.iter().copied());
+            if let Some(u) = ground_plane_up(obs) {
+                ups.push(u);
+            }
+            if let Some(fresh) = fresh_solve(obs, &ups, self.valid) {
                 if best.is_none_or(|b| fresh.normalized_cost() < b.normalized_cost()) {
                     if self.valid {
-                        tracing::debug!(
-                            cost = fresh.normalized_cost(),
-                            "localization reset from landmarks"
-                        );
+                        tracing::debug!(cost = fresh.normalized_cost(), "localization reset");
                     }
                     self.resets += 1;
                     best = Some(fresh);
                 }
             }
         }
-        let sol =
-            best.filter(|s| s.normalized_cost() < ACCEPT_COST || (self.valid && s.rows == 0))?;
-        if sol.rows == 0 {
-            return None;
-        }
+        let sol = best.filter(|s| s.rows > 0 && s.consistent(ACCEPT_COST))?;
         self.camera = sol.pose;
         // Cap the information so that the belief can follow motion.
         self.info = cap_info(&sol.info, 0.002, 0.1f64.to_radians());
@@ -703,31 +714,106 @@ impl Localizer {
         self.last_solution = Some(sol);
         Some(sol)
     }
+}
 
-    /// A solve that does not trust the tracked heading and position: from two
-    /// or more landmarks, or one landmark and lines.
-    fn fresh_solve(&self, obs: &Observations) -> Option<Solution> {
-        let rot_guess = self.camera.rot;
-        let tilt = prior_info(0.1, f64::INFINITY, Vector3::repeat(f64::INFINITY));
-        let run = |init: Pose| {
-            let prior = PosePrior {
-                pose: init,
-                info: tilt,
-            };
-            solve(obs, init, Some(&prior), 10)
-        };
-        if obs.landmarks.len() >= 2 {
-            return init_from_landmarks(obs, &rot_guess).and_then(run);
+impl Solution {
+    /// No landmark far off, and the mean residual under `max_cost`.
+    pub fn consistent(&self, max_cost: f64) -> bool {
+        self.bad_landmarks == 0 && self.normalized_cost() < max_cost
+    }
+}
+
+/// The world's up direction in the camera frame from the line points, which
+/// all lie on the ground: the normal of the least-squares plane through them
+/// (the guidance's ground-plane fit). `None` when the points are (nearly)
+/// collinear or too few.
+pub fn ground_plane_up(obs: &Observations) -> Option<Vector3<f64>> {
+    if obs.lines.len() < 2 {
+        return None;
+    }
+    let mut sw = 0.0;
+    let mut m = Vector3::zeros();
+    for s in &obs.lines {
+        for p in [&s.a, &s.b] {
+            let w = 1.0 / p.sigma_a.powi(2);
+            sw += w;
+            m += p.cam * w;
         }
-        if obs.landmarks.len() == 1 && obs.lines.len() >= 2 {
-            return init_from_one_landmark(obs, &rot_guess)
+    }
+    m /= sw;
+    let mut c = Matrix3::zeros();
+    for s in &obs.lines {
+        for p in [&s.a, &s.b] {
+            let w = 1.0 / p.sigma_a.powi(2);
+            let d = p.cam - m;
+            c += d * d.transpose() * w;
+        }
+    }
+    let e = c.symmetric_eigen();
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
+    let (l0, l1) = (e.eigenvalues[idx[0]], e.eigenvalues[idx[1]]);
+    // Collinear points leave the plane free to turn about the line.
+    if l1 <= 0.0 || l0 / l1 > 0.01 {
+        return None;
+    }
+    let mut n: Vector3<f64> = e.eigenvectors.column(idx[0]).into_owned();
+    // The camera is above the ground: n . m = -height < 0.
+    if n.dot(&m) > 0.0 {
+        n = -n;
+    }
+    Some(n.normalize())
+}
+
+/// A solve that trusts neither the tracked heading nor position: for each
+/// guess of the up direction (camera frame), heading and position from two
+/// or more landmarks (or, with `allow_single` false only then, one landmark
+/// and lines), refined by the full solve; the most consistent one wins.
+fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Option<Solution> {
+    let tilt = prior_info(0.15, f64::INFINITY, Vector3::repeat(f64::INFINITY));
+    let run = |init: Pose| {
+        let prior = PosePrior {
+            pose: init,
+            info: tilt,
+        };
+        solve(obs, init, Some(&prior), 10)
+    };
+    let mut best: Option<Solution> = None;
+    let mut consider = |s: Solution| {
+        if best.is_none_or(|b| s.normalized_cost() < b.normalized_cost()) {
+            best = Some(s);
+        }
+    };
+    for up in ups {
+        let Some(r) = Rotation3::rotation_between(up, &Vector3::z()) else {
+            continue;
+        };
+        let rot_guess = *r.matrix();
+        if obs.landmarks.len() >= 2 {
+            if let Some(s) = init_from_landmarks(obs, &rot_guess).and_then(run) {
+                consider(s);
+            }
+        } else if obs.landmarks.len() == 1 && obs.lines.len() >= 3 && !tracking {
+            let mut sols: SmallVec<[Solution; 4]> = init_from_one_landmark(obs, &rot_guess)
                 .into_iter()
                 .filter_map(run)
-                .filter(|s| s.matched_lines >= 2)
-                .min_by(|a, b| a.normalized_cost().total_cmp(&b.normalized_cost()));
+                .filter(|s| s.matched_lines >= 3)
+                .collect();
+            sols.sort_by(|a, b| a.normalized_cost().total_cmp(&b.normalized_cost()));
+            // Only an unambiguous winner: a runner-up elsewhere that fits
+            // about as well means the view does not decide.
+            if let Some(first) = sols.first().copied() {
+                let rival = sols.iter().skip(1).any(|s| {
+                    (s.pose.pos - first.pose.pos).norm() > 0.5
+                        && s.normalized_cost() < first.normalized_cost() * 3.0 + 1.0
+                });
+                if !rival && first.normalized_cost() < 2.0 {
+                    consider(first);
+                }
+            }
         }
-        None
     }
+    best
 }
 
 /// Limits an information matrix to at most the information of a position

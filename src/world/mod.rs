@@ -25,9 +25,10 @@ pub mod players;
 pub mod robot_model;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use smallvec::SmallVec;
 
 use self::ball::{Ball, BallMeasurement};
-use self::body::{Body, FALLEN_HEAD_HEIGHT};
+use self::body::{Body, FALLEN_HEAD_HEIGHT, GRAVITY};
 use self::game::Game;
 use self::kinematics::Pose;
 use self::localization::{heading, Localizer, Observations};
@@ -116,12 +117,19 @@ impl World {
             let obs = Observations::from_vision(v, side);
             self.marks = obs.marks();
             let cam_t = *self.body.camera_in_torso();
-            if let Some(sol) = self.localizer.correct(&obs, &cam_t, self.time) {
-                let torso_rot = sol.pose.rot * cam_t.rot.transpose();
-                let q = UnitQuaternion::from_matrix(&torso_rot);
-                self.body.correct_orientation(&q, 1.0);
-                self.last_torso_rot = self.body.orientation.rotation();
+            // Gravity as the accelerometer sees it, when the torso is quiet:
+            // a tilt guess independent of the filter for a fresh start.
+            let mut ups: SmallVec<[Vector3<f64>; 1]> = SmallVec::new();
+            let a = self.body.acc;
+            if (a.norm() - GRAVITY).abs() < 0.3 && self.body.gyro.norm() < 0.2 {
+                ups.push(cam_t.rot.transpose() * a.normalize());
+            }
+            if let Some(sol) = self.localizer.correct(&obs, &cam_t, &ups, self.time) {
                 if sol.rows >= 8 {
+                    let torso_rot = sol.pose.rot * cam_t.rot.transpose();
+                    let q = UnitQuaternion::from_matrix(&torso_rot);
+                    self.body.correct_orientation(&q, 1.0);
+                    self.last_torso_rot = self.body.orientation.rotation();
                     vision_height = Some(sol.pose.pos.z);
                 }
             }
@@ -163,7 +171,8 @@ impl World {
         let turn = self.body.last_rotation.angle();
         let cam_t = *self.body.camera_in_torso();
         self.localizer.predict(&rot, step, turn, &cam_t);
-        if step.is_some() || self.body.fallen {
+        // Feet on the ground: the kinematic height is the torso's z.
+        if loads[0] + loads[1] > 5.0 {
             self.localizer
                 .set_torso_height(self.body.torso_height, &rot, &cam_t);
         }
