@@ -120,6 +120,11 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
     let mut side = None;
     let mut game_time = None;
     let mut world = World::new(world_config(dir));
+    // What the agent answered (the probes' recordings have it): a live
+    // player knows its own beams, so replay tells the world about them.
+    let answers: Vec<String> = std::fs::read_to_string(dir.join("agent.sexp"))
+        .map(|t| t.lines().map(str::to_owned).collect())
+        .unwrap_or_default();
     loop {
         line.clear();
         if reader.read_until(b'\n', &mut line)? == 0 {
@@ -141,6 +146,9 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
                 }
                 summary.unknown_predicates += u64::from(p.unknown_predicates);
                 world.update(&p);
+                if let Some((x, y, r)) = answers.get(i).and_then(|a| beam_of(a)) {
+                    world.beamed(x, y, r);
+                }
                 (p.time, None, p.unknown_predicates)
             }
             Err(e) => {
@@ -201,4 +209,27 @@ fn players(world: &World, teammates: bool) -> Vec<PlayerOut> {
             fallen: p.fallen,
         })
         .collect()
+}
+
+/// The `(beam x y rot)` in an agent's answer, if any.
+fn beam_of(answer: &str) -> Option<(f64, f64, f64)> {
+    let start = answer.find("(beam ")? + 6;
+    let rest = &answer[start..];
+    let body = &rest[..rest.find(')')?];
+    let mut it = body.split_ascii_whitespace().map(str::parse::<f64>);
+    match (it.next(), it.next(), it.next()) {
+        (Some(Ok(x)), Some(Ok(y)), Some(Ok(r))) => Some((x, y, r)),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn beams_in_answers() {
+        assert_eq!(super::beam_of("(beam -10 5 45)(he1 1)(syn)"), Some((-10.0, 5.0, 45.0)));
+        assert_eq!(super::beam_of("(he1 1)(syn)"), None);
+        assert_eq!(super::beam_of("(beam 1 x 2)"), None);
+        assert_eq!(super::beam_of("(beam 1 2"), None);
+    }
 }

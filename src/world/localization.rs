@@ -658,6 +658,20 @@ impl Localizer {
         self.info = (cov + q).try_inverse().unwrap_or_else(Matrix6::zeros);
     }
 
+    /// The agent's own beam took effect: the torso stands at `(x, y)` (team
+    /// frame) facing `torso_rot`'s heading, known to the server's beam noise
+    /// (protocol.md §7: 0.05 m, 10 deg) plus margin.
+    pub fn beamed(&mut self, x: f64, y: f64, torso_rot: &Matrix3<f64>, camera_in_torso: &Pose) {
+        self.torso_pos.x = x;
+        self.torso_pos.y = y;
+        self.camera = Pose {
+            rot: torso_rot * camera_in_torso.rot,
+            pos: self.torso_pos + torso_rot * camera_in_torso.pos,
+        };
+        self.info = prior_info(0.05, 15f64.to_radians(), Vector3::new(0.15, 0.15, 0.1));
+        self.valid = true;
+    }
+
     /// Sets the torso z (kinematic height above the lowest body point).
     pub fn set_torso_height(&mut self, z: f64, torso_rot: &Matrix3<f64>, camera_in_torso: &Pose) {
         self.torso_pos.z = z;

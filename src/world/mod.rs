@@ -36,6 +36,9 @@ use self::players::Players;
 use self::robot_model::{Body as BodyId, RobotModel};
 use crate::protocol::{Perception, RobotType, Side};
 
+/// Torso centre height right after a beam or init, m (protocol.md §3).
+pub const BEAM_TORSO_HEIGHT: f64 = 0.4;
+
 /// What the world is told up front (a live player knows all of it; replay
 /// reads it from `meta.json` when there is one).
 #[derive(Debug, Clone, Default)]
@@ -67,6 +70,8 @@ pub struct World {
     /// Head centre over the ground, m (vision when fresh, else kinematics).
     pub head_height: f64,
     pub fallen: bool,
+    /// A beam the agent sent: (x, y, heading rad, messages until it shows).
+    pending_beam: Option<(f64, f64, f64, u8)>,
 }
 
 impl World {
@@ -98,6 +103,18 @@ impl World {
             last_torso_rot: Matrix3::identity(),
             head_height,
             fallen: false,
+            pending_beam: None,
+        }
+    }
+
+    /// The agent sent `(beam x y rot)` (team frame, rot in degrees, 0 = facing
+    /// the opponent goal) after the last perception. The server applies it
+    /// in the next cycle, so it shows in the second message from now; only
+    /// in the play modes that allow beaming, clamped like the server does.
+    pub fn beamed(&mut self, x: f64, y: f64, rot_deg: f64) {
+        let allowed = self.game.play_mode().is_some_and(|m| m.allows_beam());
+        if allowed && x.is_finite() && y.is_finite() && rot_deg.is_finite() {
+            self.pending_beam = Some((x.clamp(-15.0, 0.0), y.clamp(-10.0, 10.0), rot_deg.to_radians(), 2));
         }
     }
 
@@ -109,6 +126,22 @@ impl World {
         self.game.update(p.game_state.as_ref(), &p.heard);
         self.body.update(p);
         self.predict_pose();
+        if let Some((x, y, yaw, n)) = self.pending_beam {
+            if n <= 1 {
+                self.pending_beam = None;
+                // A beam sets the robot upright at torso height 0.4 m
+                // (protocol.md §3), whatever it was doing.
+                let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+                self.body.correct_orientation(&q, 1.0);
+                let rot = self.body.orientation.rotation();
+                self.last_torso_rot = rot;
+                let cam_t = *self.body.camera_in_torso();
+                self.localizer.torso_pos.z = BEAM_TORSO_HEIGHT;
+                self.localizer.beamed(x, y, &rot, &cam_t);
+            } else {
+                self.pending_beam = Some((x, y, yaw, n - 1));
+            }
+        }
         self.ball.predict(self.time);
         self.had_vision = p.vision.is_some();
         let mut vision_height = None;
