@@ -227,7 +227,10 @@ fn beam_of(answer: &str) -> Option<(f64, f64, f64)> {
 mod tests {
     #[test]
     fn beams_in_answers() {
-        assert_eq!(super::beam_of("(beam -10 5 45)(he1 1)(syn)"), Some((-10.0, 5.0, 45.0)));
+        assert_eq!(
+            super::beam_of("(beam -10 5 45)(he1 1)(syn)"),
+            Some((-10.0, 5.0, 45.0))
+        );
         assert_eq!(super::beam_of("(he1 1)(syn)"), None);
         assert_eq!(super::beam_of("(beam 1 x 2)"), None);
         assert_eq!(super::beam_of("(beam 1 2"), None);

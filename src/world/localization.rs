@@ -87,8 +87,8 @@ impl SeenPoint {
         let d = p.distance.max(0.0);
         SeenPoint {
             cam: p.to_camera_cartesian(),
-            sigma_r: (SIGMA_DIST_REL * d).hypot(SIGMA_FLOOR),
-            sigma_a: (SIGMA_ANGLE * d).hypot(SIGMA_FLOOR),
+            sigma_r: ((SIGMA_DIST_REL * d).powi(2) + SIGMA_FLOOR * SIGMA_FLOOR).sqrt(),
+            sigma_a: ((SIGMA_ANGLE * d).powi(2) + SIGMA_FLOOR * SIGMA_FLOOR).sqrt(),
         }
     }
 
@@ -97,6 +97,14 @@ impl SeenPoint {
     pub fn at_view_border(&self) -> bool {
         let x = self.cam.x;
         x <= 0.11 || self.cam.y.abs() > CLIP_TAN * x || self.cam.z.abs() > CLIP_TAN * x
+    }
+
+    /// `W` with `W cov W^T = I` (symmetric: `uu^T / sigma_r + (I - uu^T) /
+    /// sigma_a` for the ray direction `u`), team frame.
+    fn whitener(&self, r: &Matrix3<f64>) -> Matrix3<f64> {
+        let u = (r * self.cam).normalize();
+        let uu = u * u.transpose();
+        uu * (1.0 / self.sigma_r) + (Matrix3::identity() - uu) * (1.0 / self.sigma_a)
     }
 
     /// Covariance in the team frame for a camera rotation `r`.
@@ -231,8 +239,10 @@ impl Normal {
             self.inliers += 1;
         }
         for k in 0..K {
-            self.h += j[k] * j[k].transpose() * w;
-            self.g += j[k] * (r[k] * w);
+            // Rank-one update of the lower triangle in place (the upper is
+            // filled in once, in `build`).
+            self.h.syger(w, &j[k], &j[k], 1.0);
+            self.g.axpy(r[k] * w, &j[k], 1.0);
         }
         self.cost += if n <= HUBER {
             n2
@@ -251,18 +261,10 @@ fn skew_rows(v: &Vector3<f64>, n: &Vector3<f64>) -> Vector6<f64> {
     Vector6::new(c.x, c.y, c.z, n.x, n.y, n.z)
 }
 
-/// Whitening of a 3D point residual: `L^-1` with `L L^T = cov`.
-fn whitener3(cov: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let l = cov.cholesky()?.l();
-    l.try_inverse()
-}
-
 fn add_point(nrm: &mut Normal, pose: &Pose, p: &SeenPoint, target: &Vector3<f64>) -> f64 {
     let v = pose.rot * p.cam;
     let e = v + pose.pos - target;
-    let Some(w) = whitener3(&p.covariance(&pose.rot)) else {
-        return 0.0;
-    };
+    let w = p.whitener(&pose.rot);
     let mut j = [Vector6::zeros(); 3];
     let mut r = [0.0; 3];
     for k in 0..3 {
@@ -273,12 +275,14 @@ fn add_point(nrm: &mut Normal, pose: &Pose, p: &SeenPoint, target: &Vector3<f64>
     nrm.add(&j, &r)
 }
 
-/// Horizontal distance of `(x, y)` to a segment, clamped to its ends.
-fn segment_distance(l: &FieldLine, x: f64, y: f64) -> f64 {
+/// Squared horizontal distance of `(x, y)` to a segment, clamped to its
+/// ends.
+fn segment_distance2(l: &FieldLine, x: f64, y: f64) -> f64 {
     let (dx, dy) = (l.b.0 - l.a.0, l.b.1 - l.a.1);
     let len2 = dx * dx + dy * dy;
     let s = (((x - l.a.0) * dx + (y - l.a.1) * dy) / len2).clamp(0.0, 1.0);
-    (x - l.a.0 - s * dx).hypot(y - l.a.1 - s * dy)
+    let (ex, ey) = (x - l.a.0 - s * dx, y - l.a.1 - s * dy);
+    ex * ex + ey * ey
 }
 
 /// The model line that fits a seen segment best, with its cost (sum of the
@@ -286,13 +290,11 @@ fn segment_distance(l: &FieldLine, x: f64, y: f64) -> f64 {
 fn associate(pose: &Pose, s: &SeenSegment) -> Option<(usize, f64)> {
     let pa = pose.transform(&s.a.cam);
     let pb = pose.transform(&s.b.cam);
-    let slack_a = s.a.sigma_a * 3.0 + 0.15;
-    let slack_b = s.b.sigma_a * 3.0 + 0.15;
+    let wa = 1.0 / (s.a.sigma_a * 3.0 + 0.15).powi(2);
+    let wb = 1.0 / (s.b.sigma_a * 3.0 + 0.15).powi(2);
     let mut best: Option<(usize, f64)> = None;
     for (i, l) in LINES.iter().enumerate() {
-        let da = segment_distance(l, pa.x, pa.y) / slack_a;
-        let db = segment_distance(l, pb.x, pb.y) / slack_b;
-        let c = da * da + db * db;
+        let c = segment_distance2(l, pa.x, pa.y) * wa + segment_distance2(l, pb.x, pb.y) * wb;
         if best.is_none_or(|(_, bc)| c < bc) {
             best = Some((i, c));
         }
@@ -334,10 +336,11 @@ fn line_end_for(pose: &Pose, p: &SeenPoint, l: &FieldLine) -> Option<Vector3<f64
     }
     let w = pose.transform(&p.cam);
     let gate = 3.0 * p.sigma_a + 0.25;
+    let gate2 = gate * gate;
     [l.a, l.b]
         .into_iter()
-        .map(|e| (e, (w.x - e.0).hypot(w.y - e.1)))
-        .filter(|(_, d)| *d < gate)
+        .map(|e| (e, (w.x - e.0).powi(2) + (w.y - e.1).powi(2)))
+        .filter(|(_, d)| *d < gate2)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(e, _)| Vector3::new(e.0, e.1, 0.0))
 }
@@ -345,21 +348,35 @@ fn line_end_for(pose: &Pose, p: &SeenPoint, l: &FieldLine) -> Option<Vector3<f64
 /// Largest association cost (in units of the slack) for a line to be used.
 const LINE_GATE: f64 = 2.0;
 
-fn build(obs: &Observations, pose: &Pose, prior: Option<&PosePrior>) -> Normal {
+/// Model line per seen line (`None`: no line fits), as found by [`associate`].
+type Associations = SmallVec<[Option<u8>; 24]>;
+
+fn associate_all(obs: &Observations, pose: &Pose, out: &mut Associations) {
+    out.clear();
+    out.extend(obs.lines.iter().map(|s| {
+        associate(pose, s)
+            .filter(|&(_, c)| c <= LINE_GATE)
+            .map(|(i, _)| i as u8)
+    }));
+}
+
+fn build(
+    obs: &Observations,
+    pose: &Pose,
+    prior: Option<&PosePrior>,
+    assoc: &Associations,
+) -> Normal {
     let mut nrm = Normal::new();
     for lm in &obs.landmarks {
         if add_point(&mut nrm, pose, &lm.point, &lm.world) > BAD_LANDMARK {
             nrm.bad_landmarks += 1;
         }
     }
-    for s in &obs.lines {
-        let Some((i, c)) = associate(pose, s) else {
+    for (s, a) in obs.lines.iter().zip(assoc) {
+        let Some(i) = a else {
             continue;
         };
-        if c > LINE_GATE {
-            continue;
-        }
-        let l = &LINES[i];
+        let l = &LINES[usize::from(*i)];
         for p in [&s.a, &s.b] {
             match line_end_for(pose, p, l) {
                 Some(end) => {
@@ -369,6 +386,7 @@ fn build(obs: &Observations, pose: &Pose, prior: Option<&PosePrior>) -> Normal {
             }
         }
     }
+    nrm.h.fill_upper_triangle_with_lower_triangle();
     if let Some(pr) = prior {
         let r_rot = rotation_log(&(pose.rot * pr.pose.rot.transpose()));
         let r = Vector6::new(
@@ -418,21 +436,28 @@ pub fn solve(
     iterations: usize,
 ) -> Option<Solution> {
     let mut pose = init;
-    for _ in 0..iterations {
-        let nrm = build(obs, &pose, prior);
+    let mut assoc = Associations::new();
+    let mut nrm = Normal::new();
+    let mut reassociate = true;
+    for it in 0..iterations {
+        // Associations settle in the first step; keeping them fixed after
+        // that saves most of the time of a solve.
+        if reassociate {
+            associate_all(obs, &pose, &mut assoc);
+        }
+        nrm = build(obs, &pose, prior, &assoc);
         let h = nrm.h + Matrix6::identity() * 1e-9;
         let d = h.cholesky()?.solve(&(-nrm.g));
         pose = apply(&pose, &d);
-        if d.norm() < 1e-6 {
+        let moved = Vector3::new(d[3], d[4], d[5]).norm() + Vector3::new(d[0], d[1], d[2]).norm();
+        reassociate = it == 0 && moved > 0.02;
+        // The last step's normal equations stand for the solution's
+        // information and cost once the step is this small (0.1 mm, 0.006 deg).
+        if moved < 1e-4 {
             break;
         }
     }
-    let nrm = build(obs, &pose, prior);
-    let matched_lines = obs
-        .lines
-        .iter()
-        .filter(|s| associate(&pose, s).is_some_and(|(_, c)| c <= LINE_GATE))
-        .count();
+    let matched_lines = assoc.iter().filter(|a| a.is_some()).count();
     Some(Solution {
         pose,
         info: nrm.h,
@@ -700,6 +725,10 @@ impl Localizer {
         }
         let doubtful = best.is_none_or(|s| !s.consistent(DOUBT_COST));
         if doubtful {
+            tracing::trace!(
+                cost = best.map(|s| s.normalized_cost()),
+                "tracked solve doubtful"
+            );
             let mut ups: SmallVec<[Vector3<f64>; 4]> = SmallVec::new();
             ups.push(self.camera.rot.transpose() * Vector3::z());
             ups.extend(up_hints.iter().copied());

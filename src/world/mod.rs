@@ -24,7 +24,7 @@ pub mod localization;
 pub mod players;
 pub mod robot_model;
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use smallvec::SmallVec;
 
 use self::ball::{Ball, BallMeasurement};
@@ -114,7 +114,12 @@ impl World {
     pub fn beamed(&mut self, x: f64, y: f64, rot_deg: f64) {
         let allowed = self.game.play_mode().is_some_and(|m| m.allows_beam());
         if allowed && x.is_finite() && y.is_finite() && rot_deg.is_finite() {
-            self.pending_beam = Some((x.clamp(-15.0, 0.0), y.clamp(-10.0, 10.0), rot_deg.to_radians(), 2));
+            self.pending_beam = Some((
+                x.clamp(-15.0, 0.0),
+                y.clamp(-10.0, 10.0),
+                rot_deg.to_radians(),
+                2,
+            ));
         }
     }
 
@@ -160,7 +165,9 @@ impl World {
             if let Some(sol) = self.localizer.correct(&obs, &cam_t, &ups, self.time) {
                 if sol.rows >= 8 {
                     let torso_rot = sol.pose.rot * cam_t.rot.transpose();
-                    let q = UnitQuaternion::from_matrix(&torso_rot);
+                    let q = UnitQuaternion::from_rotation_matrix(
+                        &Rotation3::from_matrix_unchecked(localization::orthonormalize(&torso_rot)),
+                    );
                     self.body.correct_orientation(&q, 1.0);
                     self.last_torso_rot = self.body.orientation.rotation();
                     vision_height = Some(sol.pose.pos.z);
