@@ -53,6 +53,13 @@ enum Command {
         /// A recording folder with server.sexp.
         dir: PathBuf,
     },
+    /// Validate data files (setplays, declarations, definitions); prints
+    /// `file:line: what is wrong` and exits 1 on any error.
+    Check {
+        /// The files to check.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
 }
 
 fn init_logging() {
@@ -137,6 +144,30 @@ fn main() -> ExitCode {
                     error!("player stopped: {e}");
                     ExitCode::FAILURE
                 }
+            }
+        }
+        Command::Check { files } => {
+            let mut failed = false;
+            for file in &files {
+                match nao3d::setplay::check_file(file) {
+                    Ok(report) => {
+                        eprintln!("{}: ok, {}", file.display(), report.summary);
+                        for note in &report.notes {
+                            eprintln!("{}: note: {note}", file.display());
+                        }
+                    }
+                    Err(diagnostics) => {
+                        failed = true;
+                        for d in &diagnostics {
+                            eprintln!("{d}");
+                        }
+                    }
+                }
+            }
+            if failed {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
             }
         }
         Command::Replay { dir } => {
