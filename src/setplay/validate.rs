@@ -156,7 +156,12 @@ fn check_positions(
                     return Diagnostic::at(
                         def_path,
                         dp.line,
-                        format!("{} puts {msg} (setplay line {})", dp.name, e.line),
+                        format!(
+                            "with the deltas of {}, {msg} ({}:{})",
+                            dp.name,
+                            sp_path.display(),
+                            e.line
+                        ),
                     );
                 }
             }
