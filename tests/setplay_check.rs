@@ -17,7 +17,10 @@ fn check(files: &[PathBuf]) -> (i32, String) {
         .current_dir(root())
         .output()
         .expect("run nao3d");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 /// Lines of the form `path:LINE: message`.
@@ -53,19 +56,39 @@ fn good_files_pass() {
     let (code, err) = check(&files);
     assert_eq!(code, 0, "{err}");
     assert!(diagnostics(&err).is_empty(), "{err}");
-    assert_eq!(err.lines().filter(|l| l.contains(": ok, ")).count(), files.len(), "{err}");
+    assert_eq!(
+        err.lines().filter(|l| l.contains(": ok, ")).count(),
+        files.len(),
+        "{err}"
+    );
 }
 
 /// (file, line, words the message must contain)
 const BAD: &[(&str, usize, &str)] = &[
-    ("missing-parameter.definition.xml", 4, "missing parameter \"PositionBallKick\""),
-    ("wrong-count.definition.xml", 9, "has 3 values, its declaration"),
-    ("unknown-name.definition.xml", 13, "unknown parameter \"PositionBallPas\""),
+    (
+        "missing-parameter.definition.xml",
+        4,
+        "missing parameter \"PositionBallKick\"",
+    ),
+    (
+        "wrong-count.definition.xml",
+        9,
+        "has 3 values, its declaration",
+    ),
+    (
+        "unknown-name.definition.xml",
+        13,
+        "unknown parameter \"PositionBallPas\"",
+    ),
     ("off-field.definition.xml", 5, "off the field"),
     ("not-finite.definition.xml", 24, "finite number"),
     ("bad-xml.definition.xml", 12, "bad XML"),
     ("twelve-players.declaration.xml", 32, "at most 11 players"),
-    ("unknown-attribute.declaration.xml", 6, "unknown attribute Min"),
+    (
+        "unknown-attribute.declaration.xml",
+        6,
+        "unknown attribute Min",
+    ),
     ("off-field.xml", 74, "off the field"),
     ("unknown-element.xml", 58, "unknown element <RunTo>"),
     ("double-touch.xml", 74, "touches the ball again"),
@@ -103,7 +126,11 @@ fn every_fixture_is_listed() {
 #[test]
 fn bad_and_good_together_fail_but_report_all() {
     let dir = root().join("tests/fixtures/setplay_bad");
-    let (code, err) = check(&[dir.join("good-kickoff.xml"), dir.join("wrong-count.definition.xml"), dir.join("off-field.xml")]);
+    let (code, err) = check(&[
+        dir.join("good-kickoff.xml"),
+        dir.join("wrong-count.definition.xml"),
+        dir.join("off-field.xml"),
+    ]);
     assert_eq!(code, 1, "{err}");
     assert_eq!(diagnostics(&err).len(), 2, "{err}");
     assert!(err.contains("good-kickoff.xml: ok"), "{err}");
@@ -133,6 +160,9 @@ fn thesis_listings_are_the_originals() {
         let b = std::fs::read(root().join("tests/fixtures/thesis").join(name)).expect("fixture");
         assert_eq!(a, b, "{name} differs from the seed");
     }
-    let (code, err) = check(&[seed.join("listing-3.1-declaration.xml"), seed.join("listing-3.2-definition.xml")]);
+    let (code, err) = check(&[
+        seed.join("listing-3.1-declaration.xml"),
+        seed.join("listing-3.2-definition.xml"),
+    ]);
     assert_eq!(code, 0, "{err}");
 }

@@ -1,0 +1,316 @@
+//! The thesis's listings read exactly as printed (§3.2), definitions
+//! written back round-trip, and a definition binds to a setplay as deltas on
+//! its base values (§4.3), with the wall options of §4.7.
+
+use std::path::{Path, PathBuf};
+
+use nao3d::setplay::bind::{bind, BoundSetplay, Options};
+use nao3d::setplay::declaration::read_declaration;
+use nao3d::setplay::definition::{read_definition, Definition};
+use nao3d::setplay::model::{Action, Anchor, PassTarget, Setplay};
+use nao3d::setplay::reader::read_setplay;
+use nao3d::setplay::xml;
+use proptest::prelude::*;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn load<T>(
+    rel: &str,
+    read: fn(&Path, &xml::Element) -> Result<T, nao3d::setplay::Diagnostic>,
+) -> (String, T) {
+    let path = root().join(rel);
+    let text = std::fs::read_to_string(&path).expect("read fixture");
+    let el = xml::parse(&path, &text).unwrap_or_else(|d| panic!("{d}"));
+    let v = read(&path, &el).unwrap_or_else(|d| panic!("{d}"));
+    (text, v)
+}
+
+fn setplay(rel: &str) -> Setplay {
+    load(rel, read_setplay).1
+}
+
+fn listing_definition() -> (String, Definition) {
+    load(
+        "tests/fixtures/thesis/listing-3.2-definition.xml",
+        read_definition,
+    )
+}
+
+#[test]
+fn listing_3_1_reads_as_printed() {
+    let (_, d) = load(
+        "tests/fixtures/thesis/listing-3.1-declaration.xml",
+        read_declaration,
+    );
+    assert_eq!(d.name, "Pass and Kick");
+    let params: Vec<(&str, usize, usize)> = d
+        .parameters
+        .iter()
+        .map(|p| (p.name.as_str(), p.count, p.line))
+        .collect();
+    assert_eq!(
+        params,
+        vec![
+            ("PositionPasser", 2, 5),
+            ("PositionKicker", 2, 6),
+            ("PositionBallPass", 2, 7),
+            ("PositionBallKick", 2, 8),
+            ("KickParametersPasser", 8, 9),
+            ("KickParametersKicker", 8, 10),
+        ]
+    );
+    assert_eq!(d.reward.as_deref(), Some("Goal"));
+    let rewards: Vec<(&str, f64)> = d
+        .reward_parameters
+        .iter()
+        .map(|r| (r.name.as_str(), r.value))
+        .collect();
+    assert_eq!(
+        rewards,
+        vec![
+            ("SelfGoals", -1.0),
+            ("Goals", 1.0),
+            ("TimeStartLoss", 10.0),
+            ("LossPerSecond", 0.05),
+            ("MaxZMultiplier", 1.0)
+        ]
+    );
+    let players: Vec<(&str, u8, Option<u8>)> = d
+        .players
+        .iter()
+        .map(|p| (p.team.as_str(), p.number, p.robot_type))
+        .collect();
+    assert_eq!(
+        players,
+        vec![
+            ("FCPortugal3D", 11, Some(4)),
+            ("FCPortugal3D", 6, Some(2)),
+            ("MagmaOffenburg", 1, None),
+            ("MagmaOffenburg", 2, None)
+        ]
+    );
+    assert_eq!(d.our_team(), Some("FCPortugal3D"));
+    assert_eq!(d.our_players().count(), 2);
+    let o = d.optimization.expect("Optimization");
+    assert!(o.sync_mode && !o.real_time && o.soccer_rules);
+    assert_eq!(o.command.as_deref(), Some("(kickOff Left)"));
+    assert_eq!(o.max_time, 30.0);
+}
+
+#[test]
+fn listing_3_2_reads_as_printed_and_writes_back_byte_for_byte() {
+    let (text, d) = listing_definition();
+    assert_eq!(d.name, "Pass and Kick");
+    assert_eq!(d.parameters.len(), 6);
+    assert_eq!(
+        d.parameters.iter().map(|p| p.values.len()).sum::<usize>(),
+        24
+    );
+    assert_eq!(
+        d.parameters[0].values,
+        vec![-0.6573746531115268, -0.216089926892083]
+    );
+    assert_eq!(d.parameters[5].values[7], 1.9920030203961043);
+    assert_eq!(d.parameters[4].line, 21);
+    assert_eq!(d.to_xml(), text);
+}
+
+#[test]
+fn our_definitions_round_trip() {
+    for rel in [
+        "setplays/kickoff-high.definition.xml",
+        "setplays/kickoff-mixed.definition.xml",
+    ] {
+        let (text, d) = load(rel, read_definition);
+        assert_eq!(d.to_xml(), text, "{rel}");
+    }
+}
+
+fn reread(text: &str) -> Definition {
+    let p = Path::new("mem.xml");
+    let el = xml::parse(p, text).unwrap_or_else(|d| panic!("{d}\n{text}"));
+    read_definition(p, &el).unwrap_or_else(|d| panic!("{d}\n{text}"))
+}
+
+proptest! {
+    /// Whatever an optimizer writes comes back bit for bit.
+    #[test]
+    fn written_definitions_read_back(
+        name in "[A-Za-z][A-Za-z0-9 &<>_-]{0,20}",
+        params in proptest::collection::vec(
+            ("[A-Za-z_][A-Za-z0-9_]{0,12}", proptest::collection::vec(proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO, 1..9)),
+            1..8,
+        ),
+    ) {
+        let mut seen = std::collections::HashSet::new();
+        let params: Vec<(String, Vec<f64>)> = params.into_iter().filter(|(n, _)| seen.insert(n.clone())).collect();
+        let name = name.trim().to_owned();
+        prop_assume!(!name.is_empty());
+        let d = Definition::new(&name, params.clone());
+        let back = reread(&d.to_xml());
+        prop_assert_eq!(&back.name, &name);
+        let got: Vec<(String, Vec<u64>)> = back.parameters.iter().map(|p| (p.name.clone(), p.values.iter().map(|v| v.to_bits()).collect())).collect();
+        let want: Vec<(String, Vec<u64>)> = params.iter().map(|(n, v)| (n.clone(), v.iter().map(|x| x.to_bits()).collect())).collect();
+        prop_assert_eq!(got, want);
+        prop_assert_eq!(back.to_xml(), d.to_xml());
+    }
+}
+
+fn bound(sp_rel: &str, def: Option<&Definition>, options: Options<'_>) -> BoundSetplay {
+    let sp = setplay(sp_rel);
+    let p = root().join(sp_rel);
+    bind(&sp, &p, def.map(|d| (d, Path::new("def.xml"))), options).unwrap_or_else(|d| panic!("{d}"))
+}
+
+fn action<'a>(b: &'a BoundSetplay, step: &str, role: &str) -> &'a Action {
+    let s = b
+        .setplay
+        .steps
+        .iter()
+        .find(|s| s.name == step)
+        .expect("step");
+    &s.actions
+        .iter()
+        .find(|a| a.role == role)
+        .expect("action")
+        .action
+}
+
+fn xy(p: &nao3d::setplay::model::Point) -> (f64, f64) {
+    (p.x.value(), p.y.value())
+}
+
+#[test]
+fn the_listing_binds_to_the_mixed_kick_off_as_deltas() {
+    let (_, def) = listing_definition();
+    let b = bound("setplays/kickoff-mixed.xml", Some(&def), Options::FromFile);
+    let base = bound("setplays/kickoff-mixed.xml", None, Options::FromFile);
+    let Action::MoveTo { at, .. } = action(&b, "position", "passer") else {
+        panic!()
+    };
+    assert_eq!(at.anchor, Anchor::Ball);
+    assert_eq!(
+        xy(at),
+        (-0.3 + -0.6573746531115268, 0.0 + -0.216089926892083)
+    );
+    let Action::MoveTo { at: base_at, .. } = action(&base, "position", "passer") else {
+        panic!()
+    };
+    assert_eq!(xy(base_at), (-0.3, 0.0));
+    let Action::MoveTo { at, .. } = action(&b, "position", "kicker") else {
+        panic!()
+    };
+    assert_eq!(
+        xy(at),
+        (-2.6 + -1.8025015782342935, -1.6 + -0.5381189784440512)
+    );
+    let Action::PassTo {
+        target: PassTarget::Point(t),
+        approach,
+    } = action(&b, "pass", "passer")
+    else {
+        panic!()
+    };
+    assert_eq!(
+        xy(t),
+        (-2.3 + 1.6921101129979252, -1.45 + -0.49332295187032854)
+    );
+    assert_eq!(
+        approach.deltas,
+        def.parameter("KickParametersPasser")
+            .unwrap()
+            .values
+            .as_slice()
+    );
+    let Action::KickAtGoal { target, approach } = action(&b, "shoot", "kicker") else {
+        panic!()
+    };
+    assert_eq!(
+        xy(target),
+        (15.0 + -1.5651529985751247, 0.11737443279825248)
+    );
+    assert_eq!(approach.deltas[7], 1.9920030203961043);
+    let (name, v) = &b.values[0];
+    assert_eq!((name.as_str(), v.len()), ("PositionPasser", 2));
+}
+
+#[test]
+fn the_high_level_form_has_eight_scalar_parameters() {
+    let sp = setplay("setplays/kickoff-high.xml");
+    let names: Vec<&str> = sp.parameters.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "P_POSEX", "P_POSEY", "K_POSEX", "K_POSEY", "P_SHOOTX", "P_SHOOTY", "K_SHOOTX",
+            "K_SHOOTY"
+        ]
+    );
+    let mixed = setplay("setplays/kickoff-mixed.xml");
+    assert_eq!(
+        mixed.parameters.iter().map(|p| p.base.len()).sum::<usize>(),
+        24
+    );
+    let def = Definition::new(
+        "High-Level Kick-Off",
+        vec![
+            ("K_SHOOTY".into(), vec![0.5]),
+            ("P_POSEX".into(), vec![-0.1]),
+        ],
+    );
+    let b = bound("setplays/kickoff-high.xml", Some(&def), Options::FromFile);
+    let Action::KickAtGoal { target, approach } = action(&b, "shoot", "kicker") else {
+        panic!()
+    };
+    assert_eq!(xy(target), (15.0, 0.5));
+    assert_eq!(approach.deltas, [0.0; 8]);
+    let Action::MoveTo { at, .. } = action(&b, "position", "passer") else {
+        panic!()
+    };
+    assert!((at.x.value() - -0.4).abs() < 1e-12);
+}
+
+#[test]
+fn binding_rejects_what_does_not_fit() {
+    let sp = setplay("setplays/kickoff-mixed.xml");
+    let p = root().join("setplays/kickoff-mixed.xml");
+    let def_path = Path::new("def.xml");
+    let wrong_count = Definition::new(
+        "Pass and Kick",
+        vec![("PositionPasser".into(), vec![1.0, 2.0, 3.0])],
+    );
+    let e = bind(&sp, &p, Some((&wrong_count, def_path)), Options::FromFile).unwrap_err();
+    assert!(e.message.contains("has 3 values"), "{e}");
+    let unknown = Definition::new("Pass and Kick", vec![("P_POSEX".into(), vec![1.0])]);
+    let e = bind(&sp, &p, Some((&unknown, def_path)), Options::FromFile).unwrap_err();
+    assert!(e.message.contains("unknown parameter"), "{e}");
+    let other = Definition::new("Something Else", vec![]);
+    assert!(bind(&sp, &p, Some((&other, def_path)), Options::FromFile).is_err());
+    assert!(bind(&sp, &p, None, Options::Only(&["NoSuchOption"])).is_err());
+}
+
+#[test]
+fn wall_options_switch_roles_and_actions() {
+    let off = bound("setplays/kickoff-mixed.xml", None, Options::FromFile);
+    assert_eq!(off.setplay.roles.len(), 2);
+    assert!(off.setplay.steps.iter().all(|s| s.actions.len() == 2));
+    let crouch = bound(
+        "setplays/kickoff-mixed.xml",
+        None,
+        Options::Only(&["CrouchWall"]),
+    );
+    assert_eq!(crouch.setplay.roles.len(), 7);
+    assert_eq!(action(&crouch, "pass", "wall3"), &Action::Wait);
+    assert_eq!(action(&crouch, "receive", "wall3"), &Action::Crouch);
+    let shadow = bound(
+        "setplays/kickoff-mixed.xml",
+        None,
+        Options::Only(&["ShadowWall"]),
+    );
+    assert!(matches!(
+        action(&shadow, "receive", "wall3"),
+        Action::Mark { .. }
+    ));
+    assert!(shadow.setplay.steps.iter().all(|s| s.actions.len() == 7));
+}
