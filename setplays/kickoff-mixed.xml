@@ -66,7 +66,7 @@
     <Do Role="wall3" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall4" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall5" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
-    <Transition To="receive"><BallKicked Speed="0.5" Moved="0.3"/></Transition>
+    <Transition To="receive" By="passer"><BallKicked Speed="0.5" Moved="0.3"/></Transition>
   </Step>
 
   <!-- The passer has touched the ball: it may not again (protocol.md §8). -->
@@ -83,7 +83,7 @@
     <Do Role="wall3" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall4" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall5" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
-    <Transition To="shoot"><BallStopped Speed="0.3"/></Transition>
+    <Transition To="shoot" By="kicker"><BallStopped Speed="0.3"/></Transition>
     <Transition To="shoot"><TimeInStep Seconds="4"/></Transition>
   </Step>
 
@@ -102,7 +102,7 @@
     <Do Role="wall3" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall4" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
     <Do Role="wall5" When="ShadowWall"><Mark Within="8" Distance="0.7"/></Do>
-    <Transition End="Finish"><BallKicked Speed="1.5" Moved="1.0"/></Transition>
+    <Transition End="Finish" By="kicker"><BallKicked Speed="1.5" Moved="3"/></Transition>
   </Step>
 
   <Abort>

@@ -100,7 +100,7 @@ fn each_broken_variant_gives_one_clear_error() {
     let dir = root().join("tests/fixtures/setplay_bad");
     for (file, line, words) in BAD {
         let path = dir.join(file);
-        let (code, err) = check(&[path.clone()]);
+        let (code, err) = check(std::slice::from_ref(&path));
         assert_ne!(code, 0, "{file} passed: {err}");
         let d = diagnostics(&err);
         assert_eq!(d.len(), 1, "{file}: want one diagnostic, got:\n{err}");

@@ -60,6 +60,9 @@ pub struct Tick {
 
 /// A distance at which an opponent is taken to have touched the ball.
 pub const OPPONENT_TOUCH: f64 = 0.25;
+/// How far outside the centre circle the ball must be before a kick-off
+/// shot, metres (the ball's own size and the error of its estimate).
+pub const CIRCLE_MARGIN: f64 = 0.2;
 
 #[derive(Debug, Clone)]
 struct Running {
@@ -71,6 +74,8 @@ struct Running {
     ball_at_step_start: Point2<f64>,
     assignment: Vec<Option<u8>>,
     last_said: f64,
+    /// This agent made the last change (it repeats it, like the leader).
+    told: bool,
     opponent_touched: bool,
 }
 
@@ -196,6 +201,7 @@ impl Executor {
                 ball_at_step_start: view.ball.pos,
                 assignment,
                 last_said: view.time,
+                told: false,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -226,6 +232,7 @@ impl Executor {
                 ball_at_step_start: view.ball.pos,
                 assignment,
                 last_said: f64::NEG_INFINITY,
+                told: true,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -258,6 +265,7 @@ impl Executor {
         let sp = &self.book[run.book].setplay;
         let id = sp.id;
         // Teammates' messages: a newer state wins.
+        let mut adopted = false;
         for m in view.heard.iter().filter(|m| m.setplay == id) {
             let step = match m.state {
                 SyncState::Aborted | SyncState::Finished if m.seq >= run.seq => {
@@ -291,6 +299,8 @@ impl Executor {
                 run.step = step;
                 run.step_started = m.since();
                 run.assignment = roles;
+                run.told = false;
+                adopted = true;
             }
         }
         if view
@@ -300,6 +310,16 @@ impl Executor {
         {
             run.opponent_touched = true;
         }
+        if self.shot_held_back(sp, &run, view) {
+            // The shooter is walking the ball out of the centre circle: that
+            // is no kick, keep "ball kicked" measured from here.
+            run.ball_at_step_start = view.ball.pos;
+        }
+        let my_role = run
+            .assignment
+            .iter()
+            .position(|u| *u == Some(self.me))
+            .map(|k| sp.roles[k].name.as_str());
         let down_since = &self.down_since;
         let assignment = &run.assignment;
         let longest_down = |roles: &[String]| -> Option<f64> {
@@ -333,9 +353,13 @@ impl Executor {
         } else {
             None
         };
+        // Right after following a teammate into a step, this agent's view may
+        // lag: judge the step's transitions from the next cycle on.
         let transition = sp.steps[run.step]
             .transitions
             .iter()
+            .filter(|_| !adopted)
+            .filter(|t| t.by.as_deref().map_or(true, |r| my_role == Some(r)))
             .find(|t| t.conditions.iter().all(|c| holds(&c.condition, &ctx)))
             .map(|t| t.target);
         let outcome = match (outcome, transition) {
@@ -348,6 +372,7 @@ impl Executor {
                 run.step_started = view.time;
                 run.ball_at_step_start = view.ball.pos;
                 changed = true;
+                run.told = true;
                 tick.events.push(Event::Stepped {
                     setplay: id,
                     step: k,
@@ -363,7 +388,8 @@ impl Executor {
         if let Some(role) = me {
             tick.order = Some(self.order(&run, view, role));
             let leader = run.assignment.iter().flatten().next() == Some(&self.me);
-            if changed || (leader && view.time - run.last_said >= self.repeat_every) {
+            let repeat = leader || run.told;
+            if changed || (repeat && view.time - run.last_said >= self.repeat_every) {
                 tick.say = SyncMessage::new(
                     id,
                     SyncState::Step(run.step as u8),
@@ -401,6 +427,18 @@ impl Executor {
         }
         self.ended = Some((id, view.play_mode));
         None
+    }
+
+    /// Whether the step has a shot that the kick-off rules hold back: the
+    /// ball is still in the centre circle and no opponent touched it.
+    fn shot_held_back(&self, sp: &Setplay, run: &Running, view: &WorldView<'_>) -> bool {
+        sp.is_kick_off()
+            && !run.opponent_touched
+            && view.ball.pos.coords.norm() <= field::CENTER_CIRCLE_RADIUS + CIRCLE_MARGIN
+            && sp.steps[run.step]
+                .actions
+                .iter()
+                .any(|a| matches!(a.action, Action::KickAtGoal { .. }))
     }
 
     fn order(&self, run: &Running, view: &WorldView<'_>, role: usize) -> Order {
@@ -457,9 +495,9 @@ impl Executor {
                 }
             }
             Action::KickAtGoal { target, approach } => {
-                let r = field::CENTER_CIRCLE_RADIUS;
-                if sp.is_kick_off() && !run.opponent_touched && ball.coords.norm() <= r + 0.2 {
+                if self.shot_held_back(sp, run, view) {
                     // No goal before the ball left the circle (protocol.md §8).
+                    let r = field::CENTER_CIRCLE_RADIUS;
                     let dir = ball
                         .coords
                         .try_normalize(1e-6)

@@ -201,6 +201,9 @@ pub struct Transition {
     pub to: String,
     /// Resolved by the reader.
     pub target: Target,
+    /// Only the agent playing this role judges the conditions; the others
+    /// follow its team message. `None`: every participant judges.
+    pub by: Option<String>,
     pub conditions: Vec<Cond>,
     pub line: usize,
 }

@@ -404,7 +404,11 @@ fn read_step(path: &Path, el: &Element) -> Result<Step, Diagnostic> {
                 line: a.line,
             });
         } else {
-            c.expect_attrs(path, &["To", "End"])?;
+            c.expect_attrs(path, &["To", "End", "By"])?;
+            let by = match c.attr("By") {
+                Some(a) => Some(a.name_value(path)?.to_owned()),
+                None => None,
+            };
             let (to, target) = match (c.attr("To"), c.attr("End")) {
                 (Some(to), None) => (to.name_value(path)?.to_owned(), Target::Step(0)),
                 (None, Some(end)) => match end.value.trim() {
@@ -428,6 +432,7 @@ fn read_step(path: &Path, el: &Element) -> Result<Step, Diagnostic> {
             step.transitions.push(Transition {
                 to,
                 target,
+                by,
                 conditions,
                 line: c.line,
             });

@@ -91,6 +91,11 @@ pub fn validate_bound(
                 Action::Wait | Action::Crouch | Action::Mark { .. } => {}
             }
         }
+        for t in &step.transitions {
+            if let Some(by) = &t.by {
+                role_known(by, t.line)?;
+            }
+        }
         let all_conds = sp
             .abort
             .iter()
