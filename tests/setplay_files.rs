@@ -314,3 +314,271 @@ fn wall_options_switch_roles_and_actions() {
     ));
     assert!(shadow.setplay.steps.iter().all(|s| s.actions.len() == 7));
 }
+
+#[test]
+fn the_team_loads_setplays_with_their_definitions() {
+    let book =
+        nao3d::setplay::load_setplays(&root().join("setplays")).unwrap_or_else(|d| panic!("{d}"));
+    let mut names: Vec<(&str, u8)> = book
+        .iter()
+        .map(|b| (b.setplay.name.as_str(), b.setplay.id))
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        vec![("High-Level Kick-Off", 1), ("Pass and Kick", 2)]
+    );
+    let one = nao3d::setplay::load_setplay(&root().join("setplays/kickoff-mixed.xml"))
+        .unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(one.values.len(), 6);
+    assert!(one.options.is_empty());
+}
+
+/// Checks XML written into a temporary folder, as `nao3d check` would.
+fn check_text(
+    name: &str,
+    text: &str,
+) -> Result<nao3d::setplay::CheckReport, Vec<nao3d::setplay::Diagnostic>> {
+    let dir = std::env::temp_dir().join(format!("nao3d-setplay-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write");
+    let r = nao3d::setplay::check_file(&path);
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+#[test]
+fn the_example_in_the_docs_is_valid() {
+    let doc = std::fs::read_to_string(root().join("docs/setplays.md")).expect("docs/setplays.md");
+    let start = doc.find("```xml\n").expect("an xml example") + "```xml\n".len();
+    let end = start + doc[start..].find("```").expect("closed");
+    let report = check_text("example.xml", &doc[start..end]).unwrap_or_else(|d| panic!("{d:?}"));
+    assert_eq!(report.kind, "setplay");
+}
+
+const MINI: &str = r#"<Setplay Name="Mini" Id="7">
+  <Trigger PlayMode="OurFreeKick"/>
+  <Roles>
+    <Role Name="taker" Choose="ClosestTo" Relative="Ball"/>
+    <Role Name="mate" Choose="Unum" Unum="7"/>
+  </Roles>
+  <Step Name="kick">
+    <Do Role="taker"><PassTo Role="mate"/></Do>
+    <Transition To="after"><BallKicked/></Transition>
+  </Step>
+  <Step Name="after">
+    <Do Role="mate"><Dribble Relative="Ball" X="1"/></Do>
+    <Transition End="Finish"><TimeInStep Seconds="3"/></Transition>
+  </Step>
+</Setplay>
+"#;
+
+/// One broken thing in the small setplay above -> the words and line of the error.
+#[test]
+fn language_errors_name_the_problem_and_line() {
+    assert!(
+        check_text("mini.xml", MINI).is_ok(),
+        "{:?}",
+        check_text("mini.xml", MINI)
+    );
+    let cases: &[(&str, &str, usize, &str)] = &[
+        (
+            r#"PlayMode="OurFreeKick""#,
+            r#"PlayMode="FreeKickUs""#,
+            2,
+            "unknown play mode",
+        ),
+        (
+            r#"<Transition To="after">"#,
+            r#"<Transition To="later">"#,
+            9,
+            "unknown step \"later\"",
+        ),
+        (
+            r#"<Do Role="mate">"#,
+            r#"<Do Role="friend">"#,
+            12,
+            "unknown role \"friend\"",
+        ),
+        (
+            r#"<PassTo Role="mate"/>"#,
+            r#"<PassTo Role="mate" X="1"/>"#,
+            8,
+            "not both",
+        ),
+        (
+            r#"<PassTo Role="mate"/>"#,
+            r#"<PassTo Role="taker"/>"#,
+            8,
+            "passes to itself",
+        ),
+        (
+            r#"Relative="Ball" X="1""#,
+            r#"Relative="Ball" X="1+Q""#,
+            12,
+            "unknown parameter Q",
+        ),
+        (
+            r#"Relative="Ball" X="1""#,
+            r#"Relative="Ball" X="1e999""#,
+            12,
+            "not finite",
+        ),
+        (
+            r#"<Dribble Relative="Ball" X="1"/>"#,
+            r#"<Dribble X="20"/>"#,
+            12,
+            "off the field",
+        ),
+        (
+            r#"<Do Role="mate"><Dribble"#,
+            r#"<Do Role="taker"><Dribble"#,
+            12,
+            "touches the ball again",
+        ),
+        (r#"Unum="7""#, r#"Unum="12""#, 5, "from 1 to 11"),
+        (r#"Id="7""#, r#"Id="36""#, 1, "from 0 to 35"),
+        (
+            r#"<TimeInStep Seconds="3"/>"#,
+            r#"<TimeInStep Seconds="-3"/>"#,
+            13,
+            "zero or more",
+        ),
+        (
+            r#"<TimeInStep Seconds="3"/>"#,
+            r#"<BallIn X="0" Y="0" Radius="0"/>"#,
+            13,
+            "Radius",
+        ),
+        (
+            r#"<TimeInStep Seconds="3"/>"#,
+            r#"<BallIn XMin="1" XMax="0" YMin="0" YMax="1"/>"#,
+            13,
+            "XMin < XMax",
+        ),
+        (
+            r#"<TimeInStep Seconds="3"/>"#,
+            r#"<ParticipantDown Roles="goalie"/>"#,
+            13,
+            "unknown role",
+        ),
+        (
+            r#"<Transition End="Finish">"#,
+            r#"<Transition End="Done">"#,
+            13,
+            "Finish or Abort",
+        ),
+        (
+            r#"<Transition End="Finish">"#,
+            r#"<Transition End="Finish" By="coach">"#,
+            13,
+            "unknown role \"coach\"",
+        ),
+        (
+            r#"<Step Name="after">"#,
+            r#"<Step Name="kick">"#,
+            11,
+            "a second step",
+        ),
+        (
+            r#"<Role Name="mate""#,
+            r#"<Role Name="taker""#,
+            5,
+            "a second role",
+        ),
+        (
+            r#"<Do Role="mate"><Dribble Relative="Ball" X="1"/></Do>"#,
+            r#"<Do Role="mate"><Wait/></Do><Do Role="mate"><Wait/></Do>"#,
+            12,
+            "second action",
+        ),
+        (
+            r#"  <Trigger PlayMode="OurFreeKick"/>"#,
+            "",
+            1,
+            "at least one <Trigger>",
+        ),
+    ];
+    for (from, to, line, words) in cases {
+        assert!(MINI.contains(from), "{from}");
+        let text = MINI.replacen(from, to, 1);
+        let errors = check_text("mini.xml", &text)
+            .err()
+            .unwrap_or_else(|| panic!("{to} passed"));
+        assert_eq!(errors.len(), 1);
+        let e = &errors[0];
+        assert_eq!(e.line, Some(*line), "{to}: {e}");
+        assert!(e.message.contains(words), "{to}: {e} should say {words:?}");
+    }
+}
+
+#[test]
+fn options_and_approach_are_checked() {
+    let with_option = MINI.replace(
+        "  <Roles>",
+        "  <Options><Option Name=\"Wall\"/></Options>\n  <Parameters><Parameter Name=\"A\" Base=\"0 0 0\"/></Parameters>\n  <Roles>",
+    );
+    assert!(check_text("o.xml", &with_option).is_ok());
+    let bad_when =
+        with_option.replacen(r#"<Do Role="mate">"#, r#"<Do Role="mate" When="Roof">"#, 1);
+    let e = check_text("o.xml", &bad_when).unwrap_err();
+    assert!(e[0].message.contains("unknown option \"Roof\""), "{e:?}");
+    let bad_approach = with_option.replacen(
+        r#"<PassTo Role="mate"/>"#,
+        r#"<PassTo Role="mate" Approach="A"/>"#,
+        1,
+    );
+    let e = check_text("o.xml", &bad_approach).unwrap_err();
+    assert!(e[0].message.contains("needs 8 values"), "{e:?}");
+    // A role that exists only with the option: its actions go with it.
+    let optional = with_option.replacen(
+        r#"<Role Name="mate" Choose="Unum" Unum="7"/>"#,
+        r#"<Role Name="mate" Choose="Unum" Unum="7" When="Wall"/>"#,
+        1,
+    );
+    let e = check_text("o.xml", &optional).unwrap_err();
+    assert!(
+        e[0].message.contains("unknown role \"mate\""),
+        "PassTo to a role that is off: {e:?}"
+    );
+}
+
+#[test]
+fn a_declaration_must_fit_its_setplay() {
+    let dir = std::env::temp_dir().join(format!("nao3d-setplay-decl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::copy(
+        root().join("setplays/kickoff-mixed.xml"),
+        dir.join("kickoff.xml"),
+    )
+    .expect("copy");
+    let decl =
+        std::fs::read_to_string(root().join("tests/fixtures/thesis/listing-3.1-declaration.xml"))
+            .expect("listing");
+    let run = |text: String| {
+        let p = dir.join("decl.xml");
+        std::fs::write(&p, text).expect("write");
+        nao3d::setplay::check_file(&p)
+    };
+    assert!(run(decl.clone()).is_ok());
+    let e = run(decl.replace(
+        r#"Name="PositionKicker" Count="2""#,
+        r#"Name="PositionKicker" Count="3""#,
+    ))
+    .unwrap_err();
+    assert!(
+        e[0].message.contains("Count=\"3\" but the setplay"),
+        "{e:?}"
+    );
+    assert_eq!(e[0].line, Some(6));
+    let e = run(decl.replace("PositionBallKick", "PositionBallKeep")).unwrap_err();
+    assert!(
+        e[0].message
+            .contains("unknown parameter \"PositionBallKeep\""),
+        "{e:?}"
+    );
+    let e = run(decl.replace("    <FCPortugal3D Number=\"6\" Type=\"2\"/>\n", "")).unwrap_err();
+    assert!(e[0].message.contains("every role must be filled"), "{e:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -81,6 +81,19 @@ fn one<T>(r: Result<T, Diagnostic>) -> Result<T, Vec<Diagnostic>> {
 fn check_setplay(path: &Path, root: &Element) -> Result<CheckReport, Vec<Diagnostic>> {
     let sp = one(read_setplay(path, root))?;
     one(check_all_options(&sp, path, None))?;
+    let same_id = siblings(path, "Setplay").into_iter().find(|(_, el)| {
+        el.attr("Id")
+            .is_some_and(|a| a.value.trim().parse() == Ok(sp.id))
+            && el.attr("Name").is_some_and(|a| a.value.trim() != sp.name)
+    });
+    if let Some((other, _)) = same_id {
+        let line = root.attr("Id").map_or(root.line, |a| a.line);
+        return Err(vec![Diagnostic::at(
+            path,
+            line,
+            format!("Id {} is also used by {} beside it", sp.id, other.display()),
+        )]);
+    }
     Ok(CheckReport {
         kind: "setplay",
         summary: format!(
@@ -178,12 +191,17 @@ fn siblings(path: &Path, root: &str) -> Vec<(PathBuf, Element)> {
         Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
         _ => PathBuf::from("."),
     };
-    let Ok(entries) = std::fs::read_dir(&dir) else {
+    files_in(&dir, root, Some(path))
+}
+
+/// The `.xml` files in `dir` with root `root` (but `except`), sorted, parsed.
+fn files_in(dir: &Path, root: &str, except: Option<&Path>) -> Vec<(PathBuf, Element)> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "xml") && p.as_path() != path)
+        .filter(|p| p.extension().is_some_and(|e| e == "xml") && Some(p.as_path()) != except)
         .collect();
     files.sort();
     files
@@ -216,36 +234,42 @@ pub fn find_declaration(path: &Path, name: &str) -> Option<(PathBuf, Declaration
         })
 }
 
-/// Loads every setplay in `dir` for the executor, each bound to the
-/// definition of the same name there if any (else the base model), with the
-/// options the file enables; ids must be distinct.
+/// Loads one setplay file for the executor, bound to the definition of the
+/// same name beside it if any (else the base model; checked against the
+/// declaration of that name if there is one), with the options the file
+/// enables.
+pub fn load_setplay(path: &Path) -> Result<BoundSetplay, Diagnostic> {
+    let text = read_text(path)?;
+    let sp = read_setplay(path, &xml::parse(path, &text)?)?;
+    let def = siblings(path, "SetplayDefinition")
+        .into_iter()
+        .find(|(_, d)| {
+            d.children
+                .iter()
+                .any(|c| c.name == "Name" && c.text == sp.name)
+        })
+        .map(|(p, d)| read_definition(&p, &d).map(|def| (p, def)))
+        .transpose()?;
+    let def_ref = def.as_ref().map(|(p, d)| (d, p.as_path()));
+    if let (Some((dp, d)), Some((decl_path, decl))) = (&def, find_declaration(path, &sp.name)) {
+        validate_definition(d, dp, &decl, &decl_path)?;
+    }
+    let b = bind(&sp, path, def_ref, Options::FromFile)?;
+    validate_bound(&b, path, def_ref)?;
+    Ok(b)
+}
+
+/// Loads every setplay in `dir` ([`load_setplay`] each, in name order);
+/// their ids must be distinct.
 pub fn load_setplays(dir: &Path) -> Result<Vec<BoundSetplay>, Diagnostic> {
-    let probe = dir.join(".");
     let mut out: Vec<(PathBuf, BoundSetplay)> = Vec::new();
-    let definitions = siblings(&probe, "SetplayDefinition");
-    for (path, el) in siblings(&probe, "Setplay") {
-        let sp = read_setplay(&path, &el)?;
-        let def = definitions
-            .iter()
-            .find(|(_, d)| {
-                d.children
-                    .iter()
-                    .any(|c| c.name == "Name" && c.text == sp.name)
-            })
-            .map(|(p, d)| read_definition(p, d).map(|def| (p.clone(), def)))
-            .transpose()?;
-        let def_ref = def.as_ref().map(|(p, d)| (d, p.as_path()));
-        if let (Some((dp, d)), Some((decl_path, decl))) = (&def, find_declaration(&probe, &sp.name))
-        {
-            validate_definition(d, dp, &decl, &decl_path)?;
-        }
-        let b = bind(&sp, &path, def_ref, Options::FromFile)?;
-        validate_bound(&b, &path, def_ref)?;
-        if let Some((other, _)) = out.iter().find(|(_, o)| o.setplay.id == sp.id) {
+    for (path, _) in files_in(dir, "Setplay", None) {
+        let b = load_setplay(&path)?;
+        if let Some((other, _)) = out.iter().find(|(_, o)| o.setplay.id == b.setplay.id) {
             return Err(Diagnostic::at(
                 &path,
-                sp.line,
-                format!("Id {} is also used by {}", sp.id, other.display()),
+                b.setplay.line,
+                format!("Id {} is also used by {}", b.setplay.id, other.display()),
             ));
         }
         out.push((path, b));

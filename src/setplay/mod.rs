@@ -23,7 +23,7 @@ pub mod validate;
 pub mod view;
 pub mod xml;
 
-pub use check::{check_file, load_setplays, CheckReport};
+pub use check::{check_file, load_setplay, load_setplays, CheckReport};
 pub use diagnostic::Diagnostic;
 pub use executor::{Event, Executor, Tick};
 pub use view::{Order, PlayMode, WorldView};
