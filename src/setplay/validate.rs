@@ -13,6 +13,8 @@ use super::definition::Definition;
 use super::diagnostic::Diagnostic;
 use super::expr::Expr;
 use super::model::{Action, Anchor, Choose, Condition, PassTarget, Point, Setplay};
+use super::roles::assign;
+use super::view::Teammate;
 use crate::world::field;
 
 /// Checks a bound setplay: references, kick-off rules, field positions.
@@ -149,12 +151,9 @@ fn check_positions(
     // Before a kick-off the ball is on the centre spot; elsewhere points
     // relative to the ball or a role can only be checked on the field.
     let ball = sp.is_kick_off().then_some((0.0, 0.0));
-    let blame = |what: String, p: &Point, x: f64, y: f64| -> Diagnostic {
-        let msg = format!(
-            "{what} is at ({x:.2}, {y:.2}), off the field (|x| <= {}, |y| <= {})",
-            field::HALF_LENGTH,
-            field::HALF_WIDTH
-        );
+    // Problems caused by a definition's deltas are reported at the
+    // definition's parameter.
+    let blame = |p: &Point, msg: String| -> Diagnostic {
         if let Some((def, def_path)) = definition {
             for e in [&p.x, &p.y] {
                 if let Some(dp) = defined_term(sp, def, e) {
@@ -173,20 +172,25 @@ fn check_positions(
         }
         Diagnostic::at(sp_path, p.x.line, msg)
     };
-    let check = |what: String, p: &Point| -> Result<(), Diagnostic> {
+    let locate = |p: &Point| -> Option<(f64, f64)> {
         let origin = match p.anchor {
             Anchor::Field => (0.0, 0.0),
-            Anchor::Ball => match ball {
-                Some(o) => o,
-                None => return Ok(()),
-            },
-            Anchor::Role(_) => return Ok(()),
+            Anchor::Ball => ball?,
+            Anchor::Role(_) => return None,
         };
-        let (x, y) = (origin.0 + p.x.value(), origin.1 + p.y.value());
-        if field::is_on_field(x, y) {
-            Ok(())
-        } else {
-            Err(blame(what, p, x, y))
+        Some((origin.0 + p.x.value(), origin.1 + p.y.value()))
+    };
+    let check = |what: String, p: &Point| -> Result<(), Diagnostic> {
+        match locate(p) {
+            Some((x, y)) if !field::is_on_field(x, y) => Err(blame(
+                p,
+                format!(
+                    "{what} is at ({x:.2}, {y:.2}), off the field (|x| <= {}, |y| <= {})",
+                    field::HALF_LENGTH,
+                    field::HALF_WIDTH
+                ),
+            )),
+            _ => Ok(()),
         }
     };
     for role in &sp.roles {
@@ -206,6 +210,16 @@ fn check_positions(
                 ra.role,
                 step.name
             );
+            if let Action::MoveTo { at, beam: true, .. } = &ra.action {
+                // Beaming is into our own half only; x = 0 is pushed back
+                // too (protocol.md §8).
+                if let Some((x, y)) = locate(at).filter(|(x, _)| *x >= 0.0) {
+                    return Err(blame(
+                        at,
+                        format!("{what} beams to ({x:.2}, {y:.2}), not inside our half (x < 0): the server moves it back (protocol.md §8)"),
+                    ));
+                }
+            }
             match &ra.action {
                 Action::MoveTo { at: p, .. }
                 | Action::Dribble { to: p }
@@ -352,34 +366,35 @@ pub fn validate_declaration(
         })
         .collect();
     let line = decl.players.first().map_or(decl.line, |p| p.line);
-    if ours.len() < roles.len() {
+    // Fill the roles as the executor would, from our declared players.
+    let players: Vec<Teammate> = ours
+        .iter()
+        .map(|&unum| Teammate {
+            unum,
+            pos: nalgebra::Point2::origin(),
+            down: false,
+        })
+        .collect();
+    let roles_owned: Vec<_> = roles.iter().map(|r| (*r).clone()).collect();
+    let filled = assign(&roles_owned, &players, nalgebra::Point2::origin());
+    if let Some(k) = filled.iter().position(Option::is_none) {
+        let why = match roles[k].choose {
+            Choose::Unum {
+                unum,
+                fallback: None,
+            } => format!("wants number {unum}, who is not among our players"),
+            _ => format!(
+                "cannot be filled from our {} declared players ({} roles; the goalie, number {}, is only chosen by Unum)",
+                ours.len(),
+                roles.len(),
+                super::roles::GOALIE
+            ),
+        };
         return Err(Diagnostic::at(
             decl_path,
             line,
-            format!(
-                "{} of our players for {} roles: every role must be filled",
-                ours.len(),
-                roles.len()
-            ),
+            format!("role {:?} {why}: every role must be filled", roles[k].name),
         ));
-    }
-    for r in roles {
-        if let Choose::Unum {
-            unum,
-            fallback: None,
-        } = r.choose
-        {
-            if !ours.contains(&unum) {
-                return Err(Diagnostic::at(
-                    decl_path,
-                    line,
-                    format!(
-                        "role {:?} wants number {unum}, who is not among our players",
-                        r.name
-                    ),
-                ));
-            }
-        }
     }
     Ok(())
 }
