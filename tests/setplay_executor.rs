@@ -85,6 +85,12 @@ struct Team {
     agents: Vec<(u8, Executor)>,
     /// What each agent said last cycle.
     said: Vec<(u8, SyncMessage)>,
+    /// Hear as the server lets one: one teammate message in two cycles at
+    /// most, the others lost (else every agent hears every message).
+    budget: bool,
+    cycle: usize,
+    /// Per unum, the cycle it last heard a teammate.
+    last_heard: [usize; 12],
 }
 
 impl Team {
@@ -94,6 +100,9 @@ impl Team {
                 .map(|u| (u, Executor::new(book.clone(), u)))
                 .collect(),
             said: Vec::new(),
+            budget: false,
+            cycle: 0,
+            last_heard: [0; 12],
         }
     }
 
@@ -101,13 +110,27 @@ impl Team {
     fn tick(&mut self, w: &World) -> Vec<(u8, Tick)> {
         let mut out = Vec::new();
         let mut said = Vec::new();
+        self.cycle += 1;
         for (unum, ex) in &mut self.agents {
-            let heard: Vec<SyncMessage> = self
+            let mut heard: Vec<SyncMessage> = self
                 .said
                 .iter()
                 .filter(|(u, _)| u != unum)
                 .map(|(_, m)| *m)
                 .collect();
+            if self.budget {
+                let slot = usize::from(*unum);
+                let can_hear =
+                    self.last_heard[slot] == 0 || self.cycle >= self.last_heard[slot] + 2;
+                heard = if can_hear && !heard.is_empty() {
+                    self.last_heard[slot] = self.cycle;
+                    // "The first one processed wins": some order of the says.
+                    let mix = (self.cycle as u64 * 0x9E37_79B9 + slot as u64 * 0x85EB_CA6B) >> 7;
+                    vec![heard[(mix % heard.len() as u64) as usize]]
+                } else {
+                    Vec::new()
+                };
+            }
             let (pos, vel) = w
                 .stale_ball
                 .iter()
@@ -694,4 +717,116 @@ fn their_kick_off_aborts_the_waiting_setplay() {
     let ticks = team.tick(&w);
     assert!(ticks.iter().all(|(_, t)| t.order.is_none()));
     assert!(team.agents.iter().all(|(_, e)| e.status().is_none()));
+}
+
+/// A free kick whose roles are chosen near the ball, which each agent sees
+/// a little differently: the first assignments may differ, but after one
+/// exchange of messages every agent holds the same one, and no player is
+/// in two roles.
+mod free_kick_agreement {
+    use super::*;
+    use proptest::prelude::*;
+
+    const FREE_KICK: &str = r#"<Setplay Name="Free Kick" Id="9">
+  <Trigger PlayMode="OurFreeKick"/>
+  <Roles>
+    <Role Name="taker" Choose="ClosestTo" Relative="Ball" X="-0.3"/>
+    <Role Name="receiver" Choose="ClosestTo" Relative="Ball" X="3" Y="1"/>
+  </Roles>
+  <Step Name="kick">
+    <Do Role="taker"><PassTo Role="receiver"/></Do>
+    <Transition End="Finish"><TimeInStep Seconds="5"/></Transition>
+  </Step>
+</Setplay>"#;
+
+    fn free_kick() -> BoundSetplay {
+        let p = Path::new("free-kick.xml");
+        let el = xml::parse(p, FREE_KICK).unwrap_or_else(|d| panic!("{d}"));
+        let sp = read_setplay(p, &el).unwrap_or_else(|d| panic!("{d}"));
+        bind(&sp, p, None, Options::FromFile).unwrap_or_else(|d| panic!("{d}"))
+    }
+
+    /// A team at a free kick: `mates` on the field (shared), each agent
+    /// seeing the ball off by its `noise` (private).
+    fn free_kick_team(
+        mates: &std::collections::BTreeMap<u8, (f64, f64)>,
+        noise: &[(f64, f64)],
+        budget: bool,
+    ) -> (Team, World) {
+        let mut team = Team::new(vec![free_kick()]);
+        team.budget = budget;
+        team.agents.retain(|(u, _)| mates.contains_key(u));
+        let mut w = World::new();
+        w.mode = PlayMode::OurFreeKick;
+        w.time = 100.0;
+        w.mates = mates
+            .iter()
+            .map(|(&u, &(x, y))| Teammate {
+                unum: u,
+                pos: Point2::new(x, y),
+                down: false,
+            })
+            .collect();
+        w.stale_ball = noise
+            .iter()
+            .enumerate()
+            .map(|(k, &(dx, dy))| (k as u8 + 1, Point2::new(dx, dy), Vector2::zeros()))
+            .collect();
+        (team, w)
+    }
+
+    /// All agents hold one assignment, with one taker and distinct players.
+    fn agreed(team: &Team) -> Result<(), TestCaseError> {
+        let first = team.agents[0].1.assignment().map(<[Option<u8>]>::to_vec);
+        prop_assert!(first.is_some(), "the free kick started");
+        for (u, e) in &team.agents {
+            prop_assert_eq!(
+                e.assignment().map(<[Option<u8>]>::to_vec),
+                first.clone(),
+                "#{} disagrees",
+                u
+            );
+        }
+        let a = first.unwrap_or_default();
+        prop_assert!(a.iter().all(Option::is_some));
+        prop_assert_ne!(a[0], a[1]);
+        let takers = team
+            .agents
+            .iter()
+            .filter(|(_, e)| e.status().and_then(|s| s.role) == Some("taker"))
+            .count();
+        prop_assert_eq!(takers, 1);
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Everyone hears everyone: one exchange settles it.
+        #[test]
+        fn agents_converge(
+            mates in proptest::collection::btree_map(2u8..=11, (-4.0f64..4.0, -4.0f64..4.0), 2..=10),
+            noise in proptest::collection::vec((-0.4f64..0.4, -0.4f64..0.4), 11),
+        ) {
+            let (mut team, mut w) = free_kick_team(&mates, &noise, false);
+            team.tick(&w);
+            w.time += 0.02;
+            team.tick(&w);
+            agreed(&team)?;
+        }
+
+        /// With the server's hearing budget (one teammate message in two
+        /// cycles, the rest lost) it takes longer, but within 1.5 s all agree.
+        #[test]
+        fn agents_converge_on_the_servers_budget(
+            mates in proptest::collection::btree_map(2u8..=11, (-4.0f64..4.0, -4.0f64..4.0), 2..=10),
+            noise in proptest::collection::vec((-0.4f64..0.4, -0.4f64..0.4), 11),
+        ) {
+            let (mut team, mut w) = free_kick_team(&mates, &noise, true);
+            for _ in 0..75 {
+                team.tick(&w);
+                w.time += 0.02;
+            }
+            agreed(&team)?;
+        }
+    }
 }

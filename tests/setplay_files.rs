@@ -438,7 +438,12 @@ fn language_errors_name_the_problem_and_line() {
             "touches the ball again",
         ),
         (r#"Unum="7""#, r#"Unum="12""#, 5, "from 1 to 11"),
-        (r#"<Dribble Relative="Ball" X="1"/>"#, r#"<MoveTo X="0" Y="2" Beam="true"/>"#, 12, "not inside our half"),
+        (
+            r#"<Dribble Relative="Ball" X="1"/>"#,
+            r#"<MoveTo X="0" Y="2" Beam="true"/>"#,
+            12,
+            "not inside our half",
+        ),
         (r#"Id="7""#, r#"Id="36""#, 1, "from 0 to 35"),
         (
             r#"<TimeInStep Seconds="3"/>"#,
@@ -581,7 +586,14 @@ fn a_declaration_must_fit_its_setplay() {
     );
     let e = run(decl.replace("    <FCPortugal3D Number=\"6\" Type=\"2\"/>\n", "")).unwrap_err();
     assert!(e[0].message.contains("every role must be filled"), "{e:?}");
-    let e = run(decl.replace(r#"<FCPortugal3D Number="6" Type="2"/>"#, r#"<FCPortugal3D Number="1" Type="2"/>"#)).unwrap_err();
-    assert!(e[0].message.contains("the goalie"), "the goalie is no passer or kicker: {e:?}");
+    let e = run(decl.replace(
+        r#"<FCPortugal3D Number="6" Type="2"/>"#,
+        r#"<FCPortugal3D Number="1" Type="2"/>"#,
+    ))
+    .unwrap_err();
+    assert!(
+        e[0].message.contains("the goalie"),
+        "the goalie is no passer or kicker: {e:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

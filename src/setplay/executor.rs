@@ -58,6 +58,13 @@ pub struct Tick {
     pub events: Vec<Event>,
 }
 
+/// Cycles between repeats of the state: 0.5 s at 50 cycles a second.
+pub const REPEAT_EVERY: u32 = 25;
+/// Cycles at least between an agent's answers to a larger state.
+pub const CORRECT_EVERY: u32 = 3;
+/// How often an agent answers a larger state it heard.
+pub const CORRECTIONS: u8 = 3;
+
 /// A distance at which an opponent is taken to have touched the ball.
 pub const OPPONENT_TOUCH: f64 = 0.25;
 /// How far outside the centre circle the ball must be before a kick-off
@@ -73,9 +80,16 @@ struct Running {
     step_started: f64,
     ball_at_step_start: Point2<f64>,
     assignment: Vec<Option<u8>>,
-    last_said: f64,
+    /// Cycles since this agent last said the state.
+    since_said: u32,
     /// This agent made the last change (it repeats it, like the leader).
     told: bool,
+    /// Joined from a message this cycle: judge transitions from the next.
+    joined: bool,
+    /// A teammate holds a different, larger state of the same age: say
+    /// this one this many more times, so that the smallest reaches everyone
+    /// (a listener hears one message in two cycles, the rest are lost).
+    corrections: u8,
     opponent_touched: bool,
 }
 
@@ -99,8 +113,11 @@ pub struct Executor {
     /// restarted or joined until the mode changes.
     ended: Option<(u8, PlayMode)>,
     down_since: [Option<f64>; 12],
-    /// The first participant repeats the state this often, seconds.
-    pub repeat_every: f64,
+    /// The first participant (and whoever made the last change) repeats
+    /// the state every this many cycles (game time stands still before a
+    /// kick-off, cycles do not). A teammate hears one message in two cycles
+    /// at most (protocol.md §3).
+    pub repeat_every: u32,
 }
 
 impl Executor {
@@ -114,7 +131,7 @@ impl Executor {
             run: None,
             ended: None,
             down_since: [None; 12],
-            repeat_every: 0.5,
+            repeat_every: REPEAT_EVERY,
         }
     }
 
@@ -155,12 +172,12 @@ impl Executor {
         if self.ended.is_some_and(|(_, m)| m != view.play_mode) {
             self.ended = None;
         }
-        let mut changed = false;
+        let mut started = false;
         if self.run.is_none() {
-            changed = self.try_start(view, mode_changed, &mut tick);
+            started = self.try_start(view, mode_changed, &mut tick);
         }
         if let Some(run) = self.run.take() {
-            self.run = self.advance(run, view, changed, &mut tick);
+            self.run = self.advance(run, view, started, &mut tick);
         }
         tick
     }
@@ -200,8 +217,10 @@ impl Executor {
                 step_started: m.since(),
                 ball_at_step_start: view.ball.pos,
                 assignment,
-                last_said: view.time,
+                since_said: 0,
                 told: false,
+                joined: true,
+                corrections: 0,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -223,6 +242,7 @@ impl Executor {
                 tracing::debug!(setplay = %sp.name, "not enough players for every role");
                 continue;
             }
+            let participant = assignment.contains(&Some(self.me));
             self.run = Some(Running {
                 book: k,
                 step: 0,
@@ -231,8 +251,10 @@ impl Executor {
                 step_started: view.time,
                 ball_at_step_start: view.ball.pos,
                 assignment,
-                last_said: f64::NEG_INFINITY,
-                told: true,
+                since_said: 0,
+                told: participant,
+                joined: false,
+                corrections: CORRECTIONS,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -259,13 +281,14 @@ impl Executor {
         &mut self,
         mut run: Running,
         view: &WorldView<'_>,
-        mut changed: bool,
+        started: bool,
         tick: &mut Tick,
     ) -> Option<Running> {
+        let mut changed = false;
         let sp = &self.book[run.book].setplay;
         let id = sp.id;
         // Teammates' messages: a newer state wins.
-        let mut adopted = false;
+        let mut adopted = std::mem::take(&mut run.joined);
         for m in view.heard.iter().filter(|m| m.setplay == id) {
             let step = match m.state {
                 SyncState::Aborted | SyncState::Finished if m.seq >= run.seq => {
@@ -290,7 +313,10 @@ impl Executor {
             let newer = m.seq > run.seq
                 || (m.seq == run.seq
                     && (step, &roles, m.since_ds) < (run.step, &run.assignment, mine.3));
-            if newer && theirs != mine {
+            if !newer && m.seq == run.seq && theirs != mine {
+                run.corrections = CORRECTIONS;
+            }
+            if newer {
                 if step != run.step || m.seq != run.seq {
                     run.ball_at_step_start = view.ball.pos;
                     tick.events.push(Event::Stepped { setplay: id, step });
@@ -300,6 +326,7 @@ impl Executor {
                 run.step_started = m.since();
                 run.assignment = roles;
                 run.told = false;
+                run.corrections = 0;
                 adopted = true;
             }
         }
@@ -384,21 +411,32 @@ impl Executor {
         if let Some(o) = outcome {
             return self.end(run, view, o, true, tick);
         }
-        let me = run.assignment.iter().position(|u| *u == Some(self.me));
-        if let Some(role) = me {
+        if let Some(role) = run.assignment.iter().position(|u| *u == Some(self.me)) {
             tick.order = Some(self.order(&run, view, role));
-            let leader = run.assignment.iter().flatten().next() == Some(&self.me);
-            let repeat = leader || run.told;
-            if changed || (repeat && view.time - run.last_said >= self.repeat_every) {
-                tick.say = SyncMessage::new(
-                    id,
-                    SyncState::Step(run.step as u8),
-                    run.seq,
-                    run.step_started,
-                    &run.assignment,
-                );
-                run.last_said = view.time;
+        }
+        // Every agent says the state it started with (an assignment that
+        // nobody in it holds must be heard too); participants say their
+        // changes; the leader and whoever made the last change repeat; and
+        // an agent that heard a larger state than its own answers with its
+        // own, so the smallest reaches everyone.
+        run.since_said = run.since_said.saturating_add(1);
+        let leader = run.assignment.iter().flatten().next() == Some(&self.me);
+        let participant = run.assignment.contains(&Some(self.me));
+        let new_state = started || (changed && participant);
+        let repeat = (leader || run.told) && run.since_said >= self.repeat_every;
+        let correct = run.corrections > 0 && run.since_said >= CORRECT_EVERY;
+        if new_state || repeat || correct {
+            if correct {
+                run.corrections -= 1;
             }
+            tick.say = SyncMessage::new(
+                id,
+                SyncState::Step(run.step as u8),
+                run.seq,
+                run.step_started,
+                &run.assignment,
+            );
+            run.since_said = 0;
         }
         Some(run)
     }
