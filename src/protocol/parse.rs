@@ -653,7 +653,7 @@ mod tests {
         let p = parse(b"(time (now 123456789012345678901234567890))").unwrap();
         assert_eq!(p.time, Some(1.2345678901234568e29));
         let p = parse(b"(time (now 0.1234567890123456789))").unwrap();
-        assert_eq!(p.time, Some(0.1234567890123456789));
+        assert_eq!(p.time, Some(0.123_456_789_012_345_68));
         assert!(parse(b"(time (now 1234567890123456789012345678901234567890e300))").is_err());
     }
 

@@ -167,7 +167,7 @@ fn read_players(path: &Path, el: &Element) -> Result<Vec<DeclaredPlayer>, Diagno
         let team = p.name.clone();
         let count = out.iter().filter(|q| q.team == team).count();
         if count == MAX_PLAYERS {
-            let whose = if out.first().map_or(true, |f| f.team == team) {
+            let whose = if out.first().is_none_or(|f| f.team == team) {
                 "ours"
             } else {
                 "opponents"

@@ -386,7 +386,7 @@ impl Executor {
             .transitions
             .iter()
             .filter(|_| !adopted)
-            .filter(|t| t.by.as_deref().map_or(true, |r| my_role == Some(r)))
+            .filter(|t| t.by.as_deref().is_none_or(|r| my_role == Some(r)))
             .find(|t| t.conditions.iter().all(|c| holds(&c.condition, &ctx)))
             .map(|t| t.target);
         let outcome = match (outcome, transition) {
