@@ -597,3 +597,36 @@ fn a_declaration_must_fit_its_setplay() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+    /// Any bytes in a file: diagnostics, never a panic. Starts from the real
+    /// kick-off and breaks it at a random place.
+    #[test]
+    fn broken_files_never_panic(cut in 0usize..6000, insert in "\\PC{0,12}") {
+        let text = std::fs::read_to_string(root().join("setplays/kickoff-mixed.xml")).expect("setplay");
+        let mut at = cut.min(text.len());
+        while !text.is_char_boundary(at) {
+            at -= 1;
+        }
+        let broken = format!("{}{}{}", &text[..at], insert, &text[at..]);
+        let p = Path::new("broken.xml");
+        if let Ok(el) = xml::parse(p, &broken) {
+            if let Ok(sp) = read_setplay(p, &el) {
+                if let Ok(b) = bind(&sp, p, None, Options::FromFile) {
+                    let _ = nao3d::setplay::validate::validate_bound(&b, p, None);
+                }
+            }
+        }
+        let def = std::fs::read_to_string(root().join("tests/fixtures/thesis/listing-3.2-definition.xml")).expect("listing");
+        let mut at = cut.min(def.len());
+        while !def.is_char_boundary(at) {
+            at -= 1;
+        }
+        let broken = format!("{}{}{}", &def[..at], insert, &def[at..]);
+        if let Ok(el) = xml::parse(p, &broken) {
+            let _ = read_definition(p, &el);
+            let _ = read_declaration(p, &el);
+        }
+    }
+}

@@ -201,4 +201,18 @@ mod tests {
         }
         assert!(eval("B").unwrap_err().contains("unknown parameter B"));
     }
+
+    proptest::proptest! {
+        /// Any text: a value or an error, never a panic.
+        #[test]
+        fn never_panics(text in "\\PC{0,24}") {
+            let _ = eval(&text);
+        }
+
+        #[test]
+        fn sums_of_numbers_are_exact(a in -1e6f64..1e6, b in -1e6f64..1e6) {
+            proptest::prop_assert_eq!(eval(&format!("{a}+{b}")).ok(), Some(a + b));
+            proptest::prop_assert_eq!(eval(&format!("{a} - {b} + A")).ok(), Some(a - b + 0.5));
+        }
+    }
 }
