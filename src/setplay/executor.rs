@@ -116,7 +116,7 @@ pub struct Executor {
     /// The first participant (and whoever made the last change) repeats
     /// the state every this many cycles (game time stands still before a
     /// kick-off, cycles do not). A teammate hears one message in two cycles
-    /// at most (protocol.md §3).
+    /// at most (protocol.md §4).
     pub repeat_every: u32,
 }
 
