@@ -830,3 +830,63 @@ mod free_kick_agreement {
         }
     }
 }
+
+/// Ticks until `done` holds, at most `max` cycles; how many it took.
+fn run_until(
+    team: &mut Team,
+    w: &mut World,
+    max: usize,
+    done: impl Fn(&Team) -> bool,
+) -> Option<usize> {
+    for k in 1..=max {
+        team.tick(w);
+        w.time += 0.02;
+        if done(team) {
+            return Some(k);
+        }
+    }
+    None
+}
+
+/// The whole kick-off on the server's hearing budget (one teammate message
+/// in two cycles reaches a listener, the rest are lost): every step and the
+/// end still reach every agent within a few cycles.
+#[test]
+fn kick_off_on_the_servers_hearing_budget() {
+    let mut team = Team::new(vec![kickoff(Options::Only(&["CrouchWall"]))]);
+    team.budget = true;
+    let mut w = World::new();
+    team.tick(&w);
+    assert!(team.all_in("position"));
+    w.mode = PlayMode::OurKickOff;
+    assert_eq!(
+        run_until(&mut team, &mut w, 1, |t| t.all_in("pass")),
+        Some(1)
+    );
+    // The pass: only the passer judges it, the rest follow by message.
+    w.mode = PlayMode::PlayOn;
+    w.vel = Vector2::new(-2.0, -1.3);
+    w.ball = Point2::new(-0.1, -0.06);
+    let k = run_until(&mut team, &mut w, 25, |t| t.all_in("receive"));
+    assert!(
+        k.is_some_and(|k| k <= 12),
+        "receive reached everyone after {k:?} cycles"
+    );
+    // The ball stops at the kicker: it judges, the rest follow.
+    w.vel = Vector2::zeros();
+    w.ball = Point2::new(-2.3, -1.45);
+    let k = run_until(&mut team, &mut w, 25, |t| t.all_in("shoot"));
+    assert!(
+        k.is_some_and(|k| k <= 12),
+        "shoot reached everyone after {k:?} cycles"
+    );
+    // The shot: the kicker ends it, its farewell reaches the others.
+    w.vel = Vector2::new(9.0, 0.5);
+    let k = run_until(&mut team, &mut w, 25, |t| {
+        t.agents.iter().all(|(_, e)| e.status().is_none())
+    });
+    assert!(
+        k.is_some_and(|k| k <= 12),
+        "the end reached everyone after {k:?} cycles"
+    );
+}

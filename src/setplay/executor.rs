@@ -60,10 +60,12 @@ pub struct Tick {
 
 /// Cycles between repeats of the state: 0.5 s at 50 cycles a second.
 pub const REPEAT_EVERY: u32 = 25;
-/// Cycles at least between an agent's answers to a larger state.
-pub const CORRECT_EVERY: u32 = 3;
-/// How often an agent answers a larger state it heard.
-pub const CORRECTIONS: u8 = 3;
+/// A new state (a start, a change, an answer to a larger state heard, an
+/// end) is said this many times more, this many cycles apart: a listener
+/// hears one teammate message in two cycles and loses the rest
+/// (protocol.md §4).
+pub const BURST: u8 = 3;
+pub const BURST_EVERY: u32 = 3;
 
 /// A distance at which an opponent is taken to have touched the ball.
 pub const OPPONENT_TOUCH: f64 = 0.25;
@@ -86,10 +88,8 @@ struct Running {
     told: bool,
     /// Joined from a message this cycle: judge transitions from the next.
     joined: bool,
-    /// A teammate holds a different, larger state of the same age: say
-    /// this one this many more times, so that the smallest reaches everyone
-    /// (a listener hears one message in two cycles, the rest are lost).
-    corrections: u8,
+    /// Says of the state still to come ([`BURST`]).
+    burst: u8,
     opponent_touched: bool,
 }
 
@@ -113,6 +113,9 @@ pub struct Executor {
     /// restarted or joined until the mode changes.
     ended: Option<(u8, PlayMode)>,
     down_since: [Option<f64>; 12],
+    /// The end of the last setplay, still to be said: message, says left,
+    /// cycles since the last.
+    farewell: Option<(SyncMessage, u8, u32)>,
     /// The first participant (and whoever made the last change) repeats
     /// the state every this many cycles (game time stands still before a
     /// kick-off, cycles do not). A teammate hears one message in two cycles
@@ -131,6 +134,7 @@ impl Executor {
             run: None,
             ended: None,
             down_since: [None; 12],
+            farewell: None,
             repeat_every: REPEAT_EVERY,
         }
     }
@@ -176,8 +180,24 @@ impl Executor {
         if self.run.is_none() {
             started = self.try_start(view, mode_changed, &mut tick);
         }
+        if started {
+            self.farewell = None;
+        }
         if let Some(run) = self.run.take() {
             self.run = self.advance(run, view, started, &mut tick);
+        }
+        if tick.say.is_none() && self.run.is_none() {
+            if let Some((msg, left, since)) = self.farewell.as_mut() {
+                *since += 1;
+                if *since >= BURST_EVERY {
+                    tick.say = Some(*msg);
+                    *left -= 1;
+                    *since = 0;
+                }
+                if *left == 0 {
+                    self.farewell = None;
+                }
+            }
         }
         tick
     }
@@ -220,7 +240,7 @@ impl Executor {
                 since_said: 0,
                 told: false,
                 joined: true,
-                corrections: 0,
+                burst: 0,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -254,7 +274,7 @@ impl Executor {
                 since_said: 0,
                 told: participant,
                 joined: false,
-                corrections: CORRECTIONS,
+                burst: BURST,
                 opponent_touched: false,
             });
             tick.events.push(Event::Started {
@@ -314,7 +334,9 @@ impl Executor {
                 || (m.seq == run.seq
                     && (step, &roles, m.since_ds) < (run.step, &run.assignment, mine.3));
             if !newer && m.seq == run.seq && theirs != mine {
-                run.corrections = CORRECTIONS;
+                // A teammate holds a larger state of the same age: answer
+                // with this one, so that the smallest reaches everyone.
+                run.burst = BURST;
             }
             if newer {
                 if step != run.step || m.seq != run.seq {
@@ -326,7 +348,7 @@ impl Executor {
                 run.step_started = m.since();
                 run.assignment = roles;
                 run.told = false;
-                run.corrections = 0;
+                run.burst = 0;
                 adopted = true;
             }
         }
@@ -423,11 +445,14 @@ impl Executor {
         let leader = run.assignment.iter().flatten().next() == Some(&self.me);
         let participant = run.assignment.contains(&Some(self.me));
         let new_state = started || (changed && participant);
+        if changed && participant {
+            run.burst = BURST;
+        }
         let repeat = (leader || run.told) && run.since_said >= self.repeat_every;
-        let correct = run.corrections > 0 && run.since_said >= CORRECT_EVERY;
-        if new_state || repeat || correct {
-            if correct {
-                run.corrections -= 1;
+        let burst = run.burst > 0 && run.since_said >= BURST_EVERY;
+        if new_state || repeat || burst {
+            if burst && !new_state {
+                run.burst -= 1;
             }
             tick.say = SyncMessage::new(
                 id,
@@ -462,6 +487,7 @@ impl Executor {
                 SyncState::Aborted
             };
             tick.say = SyncMessage::new(id, state, run.seq, view.time, &run.assignment);
+            self.farewell = tick.say.map(|m| (m, BURST, 0));
         }
         self.ended = Some((id, view.play_mode));
         None
