@@ -186,19 +186,6 @@ pub struct ApproachDeltas {
     pub kick_ang_region_error: f64,
 }
 
-/// The names of the 8 approach deltas, in file order (thesis §4.4, without
-/// the P_/K_ prefix).
-pub const APPROACH_NAMES: [&str; 8] = [
-    "DELTA_DIST_TO_BALL",
-    "DELTA_DIST_TO_BALL_MINX",
-    "DELTA_DIST_TO_BALL_MAXX",
-    "DELTA_DIST_TO_BALL_MINY",
-    "DELTA_DIST_TO_BALL_MAXY",
-    "DELTA_REL_DESIRED_POSY",
-    "DELTA_KICK_ANG_ERROR",
-    "DELTA_KICK_ANG_REGION_ERROR",
-];
-
 impl ApproachDeltas {
     pub fn from_slice(v: &[f64]) -> Option<ApproachDeltas> {
         let a: [f64; 8] = v.try_into().ok()?;
