@@ -630,3 +630,15 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn declarations_write_back_byte_for_byte() {
+    for rel in [
+        "tests/fixtures/thesis/listing-3.1-declaration.xml",
+        "setplays/kickoff-high.declaration.xml",
+        "setplays/kickoff-mixed.declaration.xml",
+    ] {
+        let (text, d) = load(rel, read_declaration);
+        assert_eq!(d.to_xml(), text, "{rel}");
+    }
+}

@@ -7,7 +7,8 @@ use std::path::Path;
 
 use super::diagnostic::Diagnostic;
 use super::model::MAX_PLAYERS;
-use super::xml::Element;
+use super::xml::{escape, Element};
+use std::fmt::Write as _;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Declaration {
@@ -71,6 +72,62 @@ impl Declaration {
 
     pub fn parameter(&self, name: &str) -> Option<&DeclaredParameter> {
         self.parameters.iter().find(|p| p.name == name)
+    }
+
+    /// The file text, in the layout of listing 3.1 (which round-trips byte
+    /// for byte); sections that are empty are left out.
+    pub fn to_xml(&self) -> String {
+        let mut s = String::from("<?xml version=\"1.0\"?>\n<SetplayDeclaration>\n");
+        let _ = writeln!(s, "  <Name>{}</Name>", escape(&self.name));
+        s.push_str("  <Parameters>\n");
+        for p in &self.parameters {
+            let _ = writeln!(
+                s,
+                "    <Parameter Name=\"{}\" Count=\"{}\"/>",
+                escape(&p.name),
+                p.count
+            );
+        }
+        s.push_str("  </Parameters>\n");
+        if let Some(r) = &self.reward {
+            let _ = writeln!(s, "  <Reward>{}</Reward>", escape(r));
+        }
+        if !self.reward_parameters.is_empty() {
+            s.push_str("  <RewardParameters>\n");
+            for r in &self.reward_parameters {
+                let _ = writeln!(
+                    s,
+                    "    <RewardParameter Name=\"{}\" Value=\"{}\"/>",
+                    escape(&r.name),
+                    r.value
+                );
+            }
+            s.push_str("  </RewardParameters>\n");
+        }
+        if !self.players.is_empty() {
+            s.push_str("  <Players>\n");
+            for p in &self.players {
+                let _ = write!(s, "    <{} Number=\"{}\"", p.team, p.number);
+                if let Some(t) = p.robot_type {
+                    let _ = write!(s, " Type=\"{t}\"");
+                }
+                s.push_str("/>\n");
+            }
+            s.push_str("  </Players>\n");
+        }
+        if let Some(o) = &self.optimization {
+            let _ = write!(
+                s,
+                "  <Optimization SyncMode=\"{}\" RealTime=\"{}\" SoccerRules=\"{}\"",
+                o.sync_mode, o.real_time, o.soccer_rules
+            );
+            if let Some(c) = &o.command {
+                let _ = write!(s, " Command=\"{}\"", escape(c));
+            }
+            let _ = writeln!(s, " MaxTime=\"{}\"/>", o.max_time);
+        }
+        s.push_str("</SetplayDeclaration>\n");
+        s
     }
 }
 

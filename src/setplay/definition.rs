@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::diagnostic::Diagnostic;
-use super::xml::Element;
+use super::xml::{escape, Element};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Definition {
@@ -63,10 +63,6 @@ impl Definition {
         s.push_str("  </Parameters>\n</SetplayDefinition>\n");
         s
     }
-}
-
-fn escape(s: &str) -> String {
-    quick_xml::escape::escape(s).into_owned()
 }
 
 /// Reads the `<SetplayDefinition>` root element of `path`.

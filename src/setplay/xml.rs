@@ -169,6 +169,11 @@ fn attr_offset(raw: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// `s` as XML text or attribute value.
+pub fn escape(s: &str) -> String {
+    quick_xml::escape::escape(s).into_owned()
+}
+
 /// A finite number, or `None` (also for `inf`, `NaN`).
 pub fn parse_finite(s: &str) -> Option<f64> {
     s.trim().parse::<f64>().ok().filter(|v| v.is_finite())
