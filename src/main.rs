@@ -6,12 +6,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use tracing::error;
 
-use nao3d::agent::brain::{BeamFormation, Brain, Order};
+use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
 use nao3d::skills::joint_control::JointControlGains;
 use nao3d::skills::stand::StandPose;
 use nao3d::skills::walk::{WalkCommand, WalkParameterSet};
+use nao3d::strategy::formation::BeamFormation;
+use nao3d::strategy::Order;
 
 #[derive(Parser)]
 #[command(
@@ -152,6 +154,7 @@ fn main() -> ExitCode {
                 }
             };
             let mut brain = Brain::new(robot_type, unum, stand, formation)
+                .with_team(&team)
                 .with_walk_parameters(&walk)
                 .with_joint_control(gains);
             if let Some(c) = scripted_walk {

@@ -5,78 +5,15 @@
 //! standing pose through the joint controller. The world model, strategy and
 //! skills replace these pieces as they land.
 
-use std::path::Path;
-
-use serde::Deserialize;
-
 use nalgebra::Vector3;
 
-use crate::protocol::{Action, Beam, Joints, Perception, RobotType, Side};
+use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::skills::joint_control::{JointControlGains, JointController};
 use crate::skills::stand::StandPose;
-use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
-
-/// What the player is told to do, by strategy or by a bench.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Order {
-    /// Stand still (finishing a step under way).
-    Stand,
-    /// Walk with this command, robot frame.
-    Walk(WalkCommand),
-}
-
-/// Kick-off positions (own-team frame) by unum, from `formations/beam.toml`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BeamFormation {
-    /// `[x, y, rotation_deg]` for unums 1..=11, in order.
-    pub positions: Vec<[f64; 3]>,
-}
-
-/// The built-in copy of `formations/beam.toml`.
-pub const DEFAULT_BEAM_TOML: &str = include_str!("../../formations/beam.toml");
-
-impl BeamFormation {
-    pub fn builtin() -> BeamFormation {
-        toml::from_str(DEFAULT_BEAM_TOML).unwrap_or(BeamFormation {
-            positions: Vec::new(),
-        })
-    }
-
-    pub fn load(path: &Path) -> Result<BeamFormation, crate::agent::config::ConfigError> {
-        let f: BeamFormation = crate::agent::config::load_toml(path)?;
-        f.validate(path)?;
-        Ok(f)
-    }
-
-    fn validate(&self, path: &Path) -> Result<(), crate::agent::config::ConfigError> {
-        let bad = |message: String| crate::agent::config::ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        };
-        if self.positions.len() != 11 {
-            return Err(bad(format!(
-                "positions: {} entries, one per unum 1..11 expected",
-                self.positions.len()
-            )));
-        }
-        for (k, [x, y, r]) in self.positions.iter().enumerate() {
-            let finite = x.is_finite() && y.is_finite() && r.is_finite();
-            if !finite || !(-15.0..=0.0).contains(x) || y.abs() > 10.0 {
-                return Err(bad(format!(
-                    "positions[{k}]: ({x}, {y}) is not in the own half"
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    pub fn position(&self, unum: u8) -> Option<Beam> {
-        let [x, y, rotation_deg] = *self.positions.get(usize::from(unum).checked_sub(1)?)?;
-        Some(Beam { x, y, rotation_deg })
-    }
-}
+use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
+use crate::strategy::formation::BeamFormation;
+use crate::strategy::{Decision, Order, Strategy};
+use crate::world::{World, WorldConfig};
 
 /// One player's state and decisions.
 pub struct Brain {
@@ -90,11 +27,12 @@ pub struct Brain {
     stand: StandPose,
     controller: JointController,
     walk: WalkSkill,
-    formation: BeamFormation,
-    beamed_in_mode: bool,
+    strategy: Strategy,
     action: Action,
-    order: Order,
+    /// A fixed order that replaces strategy's (scripted skill tests).
+    scripted: Option<Order>,
     orders: Option<tokio::sync::watch::Receiver<Order>>,
+    world: World,
 }
 
 impl Brain {
@@ -120,12 +58,34 @@ impl Brain {
             stand,
             controller: JointController::new(robot_type, JointControlGains::builtin()),
             walk,
-            formation,
-            beamed_in_mode: false,
+            strategy: Strategy::new(formation),
             action: Action::default(),
-            order: Order::Stand,
+            scripted: None,
             orders: None,
+            world: World::new(WorldConfig {
+                robot_type: Some(robot_type),
+                team_name: None,
+                unum: Some(unum),
+                side: None,
+            }),
         }
+    }
+
+    /// Names our team, so that the world model tells teammates from
+    /// opponents (and recognises the agent's own limbs in view).
+    pub fn with_team(mut self, team: &str) -> Brain {
+        self.world = World::new(WorldConfig {
+            robot_type: Some(self.robot_type),
+            team_name: Some(team.to_owned()),
+            unum: Some(self.requested_unum),
+            side: None,
+        });
+        self
+    }
+
+    /// What the player knows.
+    pub fn world(&self) -> &World {
+        &self.world
     }
 
     /// Uses these walk parameters (from the data folder) instead of the
@@ -147,14 +107,14 @@ impl Brain {
 
     /// Takes orders from a channel (benches, trials) instead of strategy.
     pub fn with_orders(mut self, orders: tokio::sync::watch::Receiver<Order>) -> Brain {
-        self.order = *orders.borrow();
         self.orders = Some(orders);
         self
     }
 
-    /// Sets a fixed order (tests, scripted players).
+    /// Sets a fixed order in place of strategy's (tests, scripted players);
+    /// beaming stays with strategy.
     pub fn set_order(&mut self, order: Order) {
-        self.order = order;
+        self.scripted = Some(order);
     }
 
     /// Our unum and side, once the server has told them.
@@ -167,6 +127,7 @@ impl Brain {
     }
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
+        self.world.update(p);
         if p.gyro.is_some() {
             self.gyro = p.gyro;
         }
@@ -186,25 +147,25 @@ impl Brain {
                 if pm != self.play_mode {
                     self.play_mode.clear();
                     self.play_mode.push_str(pm);
-                    self.beamed_in_mode = false;
                 }
             }
         }
     }
 
     fn beam_allowed(&self) -> bool {
-        matches!(
-            self.play_mode.as_str(),
-            "BeforeKickOff" | "Goal_Left" | "Goal_Right"
-        )
+        self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
 
     /// Appends this cycle's effector commands.
     pub fn act(&mut self, out: &mut String) {
+        let mut decision = self.strategy.decide(&self.world);
         if let Some(rx) = &self.orders {
-            self.order = *rx.borrow();
+            decision.order = *rx.borrow();
+        } else if let Some(order) = self.scripted {
+            decision.order = order;
         }
-        let request = match self.order {
+        let Decision { order, beam, say } = decision;
+        let request = match order {
             Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
             _ => WalkRequest::Stand,
         };
@@ -212,12 +173,11 @@ impl Brain {
         self.action.joint_speeds = self
             .controller
             .step(&self.joint_angles, &walk.targets, None);
-        self.action.beam = None;
-        if self.beam_allowed() && !self.beamed_in_mode && self.identity().is_some() {
-            let unum = self.unum.unwrap_or(self.requested_unum);
-            self.action.beam = self.formation.position(unum);
-            self.beamed_in_mode = true;
+        self.action.beam = beam;
+        if let Some(b) = beam {
+            self.world.beamed(b.x, b.y, b.rotation_deg);
         }
+        self.action.say = say;
         self.action.encode(self.robot_type, out);
     }
 }
@@ -226,6 +186,7 @@ impl Brain {
 mod tests {
     use super::*;
     use crate::protocol::parse;
+    use crate::skills::walk::WalkCommand;
 
     fn brain() -> Brain {
         Brain::new(
@@ -234,12 +195,6 @@ mod tests {
             StandPose::builtin(),
             BeamFormation::builtin(),
         )
-    }
-
-    #[test]
-    fn builtin_formation_is_valid() {
-        let f: BeamFormation = toml::from_str(DEFAULT_BEAM_TOML).unwrap();
-        f.validate(Path::new("formations/beam.toml")).unwrap();
     }
 
     #[test]
