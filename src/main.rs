@@ -53,6 +53,14 @@ enum Command {
         /// A recording folder with server.sexp.
         dir: PathBuf,
     },
+    /// Score a parameter set by trials on local servers.
+    Trial(nao3d::trainer::cli::TrialArgs),
+    /// Measure a skill on local servers.
+    Bench(nao3d::trainer::cli::BenchArgs),
+    /// Referee a match on a running server (kick-offs, score, fouls).
+    Referee(nao3d::trainer::cli::RefereeArgs),
+    /// Print the monitor's ground truth (ball, play mode, torsos) or record it.
+    Monitor(nao3d::trainer::cli::MonitorArgs),
 }
 
 fn init_logging() {
@@ -139,6 +147,10 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Trial(a) => nao3d::trainer::cli::run_trial(a),
+        Command::Bench(a) => nao3d::trainer::cli::run_bench(a),
+        Command::Referee(a) => nao3d::trainer::cli::run_referee(a),
+        Command::Monitor(a) => nao3d::trainer::cli::run_monitor(a),
         Command::Replay { dir } => {
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());

@@ -1,0 +1,261 @@
+//! The trainer's commands: `nao3d trial`, `nao3d bench`, `nao3d referee`,
+//! `nao3d monitor`. `main.rs` only dispatches here.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Subcommand};
+use tracing::error;
+
+use super::bench;
+use super::declaration::{Declaration, Definition};
+use super::players::PlayerData;
+use super::referee;
+use super::report::Summary;
+use super::trial::{run_kickoff_trials, TrialResult, TrialRun, TrialSpec};
+use super::{monitor_cmd, plot};
+
+/// The thesis's declaration (listing 3.1), used when `--declaration` is
+/// not given.
+pub const DEFAULT_DECLARATION: &str = include_str!("default-declaration.xml");
+
+#[derive(Debug, Args)]
+pub struct TrialArgs {
+    #[command(subcommand)]
+    pub what: TrialKind,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum TrialKind {
+    /// Score a kick-off setplay definition by N attempts (eq. 4.2).
+    Kickoff(KickoffArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct KickoffArgs {
+    /// The parameter set (a SetplayDefinition file).
+    #[arg(long)]
+    pub definition: PathBuf,
+    /// The SetplayDeclaration (reward parameters, players, command, time);
+    /// default: the thesis's listing 3.1.
+    #[arg(long)]
+    pub declaration: Option<PathBuf>,
+    /// Attempts.
+    #[arg(long, default_value_t = 10)]
+    pub trials: usize,
+    /// Local servers to spread the attempts over.
+    #[arg(long, default_value_t = 1)]
+    pub servers: usize,
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Opponents' command line (run through sh -c; {host} {port} {team}
+    /// {unum} {type} are replaced); default: our own player.
+    #[arg(long)]
+    pub opponent: Option<String>,
+    /// Our team name.
+    #[arg(long, default_value = "nao3d")]
+    pub team: String,
+    /// Draw the fitness histogram into this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Override the declaration's MaxTime (game seconds).
+    #[arg(long)]
+    pub max_time: Option<f64>,
+}
+
+/// Options every trainer command shares.
+#[derive(Debug, Args, Clone)]
+pub struct CommonArgs {
+    /// One JSON document on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Folder with the players' data files (params/, formations/).
+    #[arg(long, default_value = ".")]
+    pub data: PathBuf,
+    /// The rcssserver3d binary (default: rcssserver3d on the PATH).
+    #[arg(long)]
+    pub server_binary: Option<PathBuf>,
+}
+
+fn runtime() -> Option<tokio::runtime::Runtime> {
+    match tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(r) => Some(r),
+        Err(e) => {
+            error!("cannot start the runtime: {e}");
+            None
+        }
+    }
+}
+
+/// A progress bar on stderr for `n` steps (hidden when stderr is no
+/// terminal).
+pub fn progress(n: usize, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n as u64);
+    let style = indicatif::ProgressStyle::with_template(
+        "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} ({eta} left) {msg}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.set_prefix(what.to_owned());
+    bar
+}
+
+pub fn run_trial(args: TrialArgs) -> ExitCode {
+    match args.what {
+        TrialKind::Kickoff(a) => run_kickoff(a),
+    }
+}
+
+fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
+    let decl = match &a.declaration {
+        Some(p) => Declaration::load(p).map_err(|e| e.to_string())?,
+        None => Declaration::parse(
+            std::path::Path::new("<built-in listing 3.1>"),
+            DEFAULT_DECLARATION,
+        )
+        .map_err(|e| e.to_string())?,
+    };
+    let def = Definition::load(&a.definition).map_err(|e| e.to_string())?;
+    let mut spec = TrialSpec::kickoff(&decl, &def, &a.team, a.opponent.as_deref())
+        .map_err(|e| format!("{}: {e}", a.definition.display()))?;
+    if let Some(t) = a.max_time {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err("--max-time must be positive".into());
+        }
+        spec.max_time = t;
+    }
+    spec.server.binary = a.common.server_binary.clone();
+    Ok(spec)
+}
+
+fn run_kickoff(a: KickoffArgs) -> ExitCode {
+    let spec = match load_kickoff_spec(&a) {
+        Ok(s) => s,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let data = match PlayerData::load(&a.common.data) {
+        Ok(d) => d,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let Some(rt) = runtime() else {
+        return ExitCode::FAILURE;
+    };
+    let brains = data.brains();
+    let bar = progress(a.trials, "kick-off");
+    let on_result = |r: &TrialResult| {
+        bar.inc(1);
+        bar.set_message(format!("last f={:.3}", r.fitness));
+    };
+    let run = rt.block_on(run_kickoff_trials(
+        &spec, &brains, a.trials, a.servers, &on_result,
+    ));
+    bar.finish_and_clear();
+    let run = match run {
+        Ok(r) => r,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let fitness: Vec<f64> = run.trials.iter().map(|t| t.fitness).collect();
+    let summary = Summary::of(&fitness, 10);
+    if let Some(path) = &a.plot {
+        if let Err(e) = plot::histogram_png(
+            path,
+            &summary,
+            &format!("{} ({} trials)", run.name, run.trials.len()),
+        ) {
+            error!("{}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    let out = std::io::stdout();
+    let mut out = out.lock();
+    let written = if a.common.json {
+        write_json(&mut out, &run, &summary)
+    } else {
+        write_table(&mut out, &run, &summary)
+    };
+    if let Err(e) = written {
+        error!("stdout: {e}");
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
+}
+
+fn write_json(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::io::Result<()> {
+    let per_trial = if run.trials.is_empty() {
+        0.0
+    } else {
+        (run.wall_seconds - run.startup_seconds) / run.trials.len() as f64
+    };
+    let doc = serde_json::json!({
+        "name": run.name,
+        "servers": run.servers,
+        "wall_seconds": run.wall_seconds,
+        "startup_seconds": run.startup_seconds,
+        "seconds_per_trial": per_trial,
+        "fitness": summary,
+        "trials": run.trials,
+    });
+    serde_json::to_writer(&mut *out, &doc)?;
+    writeln!(out)
+}
+
+fn write_table(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{}: {} trials on {} server(s)",
+        run.name,
+        run.trials.len(),
+        run.servers
+    )?;
+    writeln!(
+        out,
+        "{:>5} {:>3} {:>9} {:>9} {:>7} {:>6} {:>7} {:<24} {:>5}",
+        "trial", "srv", "fitness", "goal", "t(s)", "h(m)", "wall(s)", "end", "fouls"
+    )?;
+    for t in &run.trials {
+        writeln!(
+            out,
+            "{:>5} {:>3} {:>9.4} {:>9} {:>7.2} {:>6.3} {:>7.2} {:<24} {:>5}",
+            t.index,
+            t.server,
+            t.fitness,
+            format!("{:?}", t.outcome.goal),
+            t.outcome.time,
+            t.outcome.max_height,
+            t.wall_seconds,
+            format!("{:?}", t.end),
+            t.fouls.len()
+        )?;
+    }
+    writeln!(
+        out,
+        "fitness: mean {:.4}  sd {:.4}  min {:.4}  max {:.4}  (n = {})",
+        summary.mean, summary.sd, summary.min, summary.max, summary.n
+    )?;
+    write!(out, "{}", summary.histogram_text(40))?;
+    let n = run.trials.len().max(1) as f64;
+    writeln!(
+        out,
+        "wall {:.1} s ({:.1} s server start-up), {:.2} s per trial",
+        run.wall_seconds,
+        run.startup_seconds,
+        (run.wall_seconds - run.startup_seconds) / n
+    )
+}
+
+pub use bench::{run_bench, BenchArgs};
+pub use monitor_cmd::{run_monitor, MonitorArgs};
+pub use referee::{run_referee, RefereeArgs};

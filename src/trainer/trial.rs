@@ -1,0 +1,484 @@
+//! Trials: one parameter set scored by N attempts on local servers, the
+//! worker that an optimizer calls (seed/thesis.txt §3.2: "workers ... run
+//! simulations in order to determine the fitness function for a given
+//! trial").
+//!
+//! A [`Worker`] owns one local server and its monitor, and runs attempts on
+//! it one after another: reset the game (`BeforeKickOff`, time 0, score 0:0),
+//! field the players fresh (one after another), let them beam and settle,
+//! send the declaration's command (`(kickOff Left)`), then watch the monitor
+//! until a goal (the score changes), the ball leaves play or a foul stops it
+//! (any set-piece play mode), or `MaxTime` game seconds pass; then
+//! disconnect the players. Fresh players make attempts independent, as the
+//! thesis's were, and a server is started once per worker, not per attempt.
+//! K workers run in parallel (`--servers K`), taking attempts from a shared
+//! counter.
+
+use std::cell::{Cell, RefCell};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+use tracing::{debug, info, warn};
+
+use super::declaration::{Declaration, Definition};
+use super::fitness::{kickoff_fitness, Goal, KickOffOutcome, RewardParameters};
+use super::monitor::{Foul, Monitor, MonitorError, PlayMode, Snapshot, TrainerCommand};
+use super::players::{field, BrainFactory, FieldError, Fielded, PlayerKind, PlayerSpec};
+use super::server::{LocalServer, ServerError, ServerSettings};
+use crate::protocol::{RobotType, Side};
+
+/// Everything one kick-off trial needs, whatever file it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialSpec {
+    pub name: String,
+    pub reward: RewardParameters,
+    /// In joining order: ours first (they get the left side).
+    pub players: Vec<PlayerSpec>,
+    /// Trainer command(s) that start an attempt.
+    pub command: String,
+    /// Game seconds an attempt may last after the command.
+    pub max_time: f64,
+    pub server: ServerSettings,
+    pub our_side: Side,
+    /// Monitor updates (2 cycles each) to wait after the last player joined,
+    /// before the command: the robots beam and settle into their stance.
+    pub settle_updates: u32,
+    /// Wall time one player may take to appear on the field.
+    pub join_timeout: Duration,
+    /// The definition's values, for the players' setplay.
+    pub parameters: Vec<(String, Vec<f64>)>,
+}
+
+/// A team name the server accepts (at most 15 letters, digits, `_`, `-`).
+fn team_name(s: &str) -> String {
+    let mut t: String = s
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
+        .take(15)
+        .collect();
+    if t.is_empty() {
+        t.push_str("opponent");
+    }
+    t
+}
+
+impl TrialSpec {
+    /// Builds a kick-off trial from a declaration and a definition. The
+    /// first team of the `Players` list is ours (played as `our_team`, left);
+    /// the others are opponents, played by our own player, or by `opponent`
+    /// (a command template, see [`PlayerKind::External`]) when given.
+    pub fn kickoff(
+        decl: &Declaration,
+        def: &Definition,
+        our_team: &str,
+        opponent: Option<&str>,
+    ) -> Result<TrialSpec, String> {
+        def.check_against(decl)?;
+        let first = decl
+            .players
+            .first()
+            .ok_or("the declaration names no player")?
+            .team
+            .clone();
+        let mut ours = Vec::new();
+        let mut theirs = Vec::new();
+        for p in &decl.players {
+            let robot_type = RobotType::new(p.robot_type.unwrap_or(0))
+                .ok_or_else(|| format!("robot type {:?}", p.robot_type))?;
+            if p.team == first {
+                ours.push(PlayerSpec {
+                    team: team_name(our_team),
+                    unum: p.unum,
+                    robot_type,
+                    side: Side::Left,
+                    kind: PlayerKind::Ours,
+                });
+            } else {
+                theirs.push(PlayerSpec {
+                    team: team_name(&p.team),
+                    unum: p.unum,
+                    robot_type,
+                    side: Side::Right,
+                    kind: opponent.map_or(PlayerKind::Ours, |c| PlayerKind::External(c.to_owned())),
+                });
+            }
+        }
+        let mut teams: Vec<&str> = theirs.iter().map(|p| p.team.as_str()).collect();
+        teams.dedup();
+        if teams.len() > 1 {
+            return Err(format!(
+                "more than two teams in <Players>: {first}, {}",
+                teams.join(", ")
+            ));
+        }
+        if theirs
+            .first()
+            .is_some_and(|p| p.team == team_name(our_team))
+        {
+            return Err("the opponents' team name is ours".into());
+        }
+        for (i, a) in ours.iter().chain(&theirs).enumerate() {
+            if ours
+                .iter()
+                .chain(&theirs)
+                .skip(i + 1)
+                .any(|b| b.side == a.side && b.unum == a.unum)
+            {
+                return Err(format!("unum {} twice on one team", a.unum));
+            }
+        }
+        let o = &decl.optimization;
+        if !o.sync_mode {
+            warn!("SyncMode=\"false\": trials run in sync mode anyway (they need it to be repeatable)");
+        }
+        ours.extend(theirs);
+        Ok(TrialSpec {
+            name: decl.name.clone(),
+            reward: decl.reward_parameters,
+            players: ours,
+            command: o.command.clone(),
+            max_time: o.max_time,
+            server: ServerSettings {
+                sync: true,
+                real_time: o.real_time,
+                ..ServerSettings::default()
+            },
+            our_side: Side::Left,
+            settle_updates: 25,
+            join_timeout: Duration::from_secs(20),
+            parameters: def.parameters.clone(),
+        })
+    }
+}
+
+/// How an attempt ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    Goal,
+    OwnGoal,
+    MaxTime,
+    /// Play stopped: the ball left the field, a foul, a disallowed goal
+    /// (goal kick), the game ended.
+    Stopped(PlayMode),
+}
+
+/// One attempt's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrialResult {
+    pub index: usize,
+    pub server: usize,
+    pub fitness: f64,
+    #[serde(flatten)]
+    pub outcome: KickOffOutcome,
+    pub end: EndReason,
+    /// Wall seconds of the whole attempt, setup included.
+    pub wall_seconds: f64,
+    /// Wall seconds from the reset to the command (joining, settling).
+    pub setup_seconds: f64,
+    pub fouls: Vec<Foul>,
+}
+
+/// Why trials could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum TrialError {
+    #[error(transparent)]
+    Server(#[from] ServerError),
+    #[error(transparent)]
+    Monitor(#[from] MonitorError),
+    #[error(transparent)]
+    Field(#[from] FieldError),
+    #[error("server {server}: {message}")]
+    Failed { server: usize, message: String },
+}
+
+/// One local server and its monitor.
+pub struct Worker {
+    pub id: usize,
+    server: LocalServer,
+    monitor: Monitor,
+    /// The players of the last attempt, replaced one by one before the next.
+    players: Option<Fielded>,
+}
+
+impl Worker {
+    /// Starts a server and connects the monitor.
+    pub async fn start(id: usize, settings: &ServerSettings) -> Result<Worker, TrialError> {
+        let server = LocalServer::start(settings).await?;
+        let monitor = Monitor::connect("127.0.0.1", server.monitor_port()).await?;
+        let mut w = Worker {
+            id,
+            server,
+            monitor,
+            players: None,
+        };
+        w.monitor
+            .wait_for("the first monitor update", Duration::from_secs(20), |_| {
+                true
+            })
+            .await?;
+        Ok(w)
+    }
+
+    pub fn server(&self) -> &LocalServer {
+        &self.server
+    }
+
+    pub fn monitor(&mut self) -> &mut Monitor {
+        &mut self.monitor
+    }
+
+    /// Brings the game back to its start: BeforeKickOff, 0:0 at time 0.
+    async fn reset(&mut self) -> Result<Snapshot, TrialError> {
+        self.monitor.send(&[
+            TrainerCommand::PlayMode(PlayMode::BeforeKickOff),
+            TrainerCommand::Time(0.0),
+            TrainerCommand::Score { left: 0, right: 0 },
+        ])?;
+        Ok(self
+            .monitor
+            .wait_for("the reset", Duration::from_secs(20), |s| {
+                s.play_mode == Some(PlayMode::BeforeKickOff)
+                    && s.time == 0.0
+                    && s.score.left == 0
+                    && s.score.right == 0
+            })
+            .await?)
+    }
+
+    /// Runs one kick-off attempt (see the module doc).
+    pub async fn kickoff_attempt(
+        &mut self,
+        spec: &TrialSpec,
+        brains: &BrainFactory,
+        index: usize,
+    ) -> Result<TrialResult, TrialError> {
+        let started = Instant::now();
+        self.reset().await?;
+        let port = self.server.agent_port();
+        let mut players = match self.players.take() {
+            Some(mut p) if p.specs == spec.players => {
+                p.refresh(
+                    &mut self.monitor,
+                    "127.0.0.1",
+                    port,
+                    brains,
+                    spec.join_timeout,
+                )
+                .await?;
+                p
+            }
+            _ => {
+                field(
+                    &mut self.monitor,
+                    "127.0.0.1",
+                    port,
+                    &spec.players,
+                    brains,
+                    spec.join_timeout,
+                    None,
+                )
+                .await?
+            }
+        };
+        for _ in 0..spec.settle_updates {
+            self.monitor.next().await?;
+        }
+        let setup_seconds = started.elapsed().as_secs_f64();
+        self.monitor.send_raw(spec.command.clone())?;
+        let wall_limit = Duration::from_secs_f64(60.0 + 10.0 * spec.max_time);
+        let mut t0: Option<f64> = None;
+        let mut max_height = 0.0f64;
+        let mut fouls = Vec::new();
+        let (goal, end, time) = loop {
+            if started.elapsed() > wall_limit {
+                return Err(TrialError::Failed {
+                    server: self.id,
+                    message: format!("attempt {index} took more than {wall_limit:?} of wall time"),
+                });
+            }
+            if players.any_ended() {
+                return Err(TrialError::Failed {
+                    server: self.id,
+                    message: format!("a player lost its connection in attempt {index}"),
+                });
+            }
+            let s = self.monitor.next().await?;
+            fouls.extend(s.new_fouls.iter().copied());
+            let Some(pm) = s.play_mode else { continue };
+            let start = match t0 {
+                Some(t) => t,
+                None if pm != PlayMode::BeforeKickOff => {
+                    t0 = Some(s.time);
+                    s.time
+                }
+                None => continue,
+            };
+            if let Some(b) = s.ball {
+                max_height = max_height.max(b.z);
+            }
+            let t = s.time - start;
+            let (ours, theirs) = match spec.our_side {
+                Side::Left => (s.score.left, s.score.right),
+                Side::Right => (s.score.right, s.score.left),
+            };
+            if ours > 0 {
+                break (Goal::Scored, EndReason::Goal, t);
+            }
+            if theirs > 0 {
+                break (Goal::Conceded, EndReason::OwnGoal, t);
+            }
+            if pm.ends_attempt() {
+                break (Goal::None, EndReason::Stopped(pm), t);
+            }
+            if t >= spec.max_time {
+                break (Goal::None, EndReason::MaxTime, t);
+            }
+        };
+        self.players = Some(players);
+        let outcome = KickOffOutcome {
+            goal,
+            time,
+            max_height,
+        };
+        let result = TrialResult {
+            index,
+            server: self.id,
+            fitness: kickoff_fitness(&outcome, &spec.reward),
+            outcome,
+            end,
+            wall_seconds: started.elapsed().as_secs_f64(),
+            setup_seconds,
+            fouls,
+        };
+        debug!(?result, "attempt done");
+        Ok(result)
+    }
+}
+
+/// Everything a run of trials measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialRun {
+    pub name: String,
+    pub trials: Vec<TrialResult>,
+    pub servers: usize,
+    pub wall_seconds: f64,
+    /// Wall seconds to start the servers (not part of any attempt).
+    pub startup_seconds: f64,
+}
+
+/// Runs `n` attempts over `servers` local servers. `on_result` sees every
+/// result as it comes (for a progress bar). An attempt that fails (server
+/// crash, a player that never joins) is retried on a restarted server, at
+/// most twice.
+pub async fn run_kickoff_trials(
+    spec: &TrialSpec,
+    brains: &BrainFactory,
+    n: usize,
+    servers: usize,
+    on_result: &dyn Fn(&TrialResult),
+) -> Result<TrialRun, TrialError> {
+    let servers = servers.clamp(1, n.max(1));
+    let started = Instant::now();
+    let mut workers = Vec::with_capacity(servers);
+    for id in 0..servers {
+        workers.push(Worker::start(id, &spec.server).await?);
+    }
+    let startup_seconds = started.elapsed().as_secs_f64();
+    info!(servers, startup_seconds, "servers up");
+    let next = Cell::new(0usize);
+    let results = RefCell::new(Vec::with_capacity(n));
+    let run_worker = |mut w: Worker| {
+        let next = &next;
+        let results = &results;
+        async move {
+            loop {
+                let index = next.get();
+                if index >= n {
+                    return Ok::<(), TrialError>(());
+                }
+                next.set(index + 1);
+                let mut tries = 0;
+                loop {
+                    match w.kickoff_attempt(spec, brains, index).await {
+                        Ok(r) => {
+                            on_result(&r);
+                            results.borrow_mut().push(r);
+                            break;
+                        }
+                        Err(e) if tries < 2 => {
+                            tries += 1;
+                            warn!(
+                                server = w.id,
+                                index, "attempt failed ({e}); restarting the server"
+                            );
+                            let id = w.id;
+                            drop(w);
+                            w = Worker::start(id, &spec.server).await?;
+                        }
+                        Err(e) => return Err(e),
+                    }
+                }
+            }
+        }
+    };
+    let outcomes = futures_util::future::join_all(workers.into_iter().map(run_worker)).await;
+    for o in outcomes {
+        o?;
+    }
+    let mut trials = results.into_inner();
+    trials.sort_by_key(|r| r.index);
+    Ok(TrialRun {
+        name: spec.name.clone(),
+        trials,
+        servers,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        startup_seconds,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const DECL: &str = include_str!("../../tests/fixtures/trainer/listing-3.1-declaration.xml");
+    const DEF: &str = include_str!("../../tests/fixtures/trainer/listing-3.2-definition.xml");
+
+    #[test]
+    fn the_thesis_declaration_makes_a_two_against_two_kickoff() {
+        let d = Declaration::parse(Path::new("d.xml"), DECL).unwrap();
+        let f = Definition::parse(Path::new("f.xml"), DEF).unwrap();
+        let s = TrialSpec::kickoff(&d, &f, "nao3d", None).unwrap();
+        assert_eq!(s.players.len(), 4);
+        assert_eq!((s.players[0].unum, s.players[0].robot_type.id()), (11, 4));
+        assert_eq!(s.players[0].side, Side::Left);
+        assert_eq!(s.players[0].team, "nao3d");
+        assert_eq!(s.players[2].team, "MagmaOffenburg");
+        assert_eq!(s.players[2].side, Side::Right);
+        assert_eq!(s.players[2].kind, PlayerKind::Ours);
+        assert_eq!(s.command, "(kickOff Left)");
+        assert!(s.server.sync && !s.server.real_time);
+        let s = TrialSpec::kickoff(&d, &f, "nao3d", Some("peer {port} {unum}")).unwrap();
+        assert_eq!(
+            s.players[3].kind,
+            PlayerKind::External("peer {port} {unum}".into())
+        );
+        assert_eq!(s.players[1].kind, PlayerKind::Ours);
+    }
+
+    #[test]
+    fn bad_player_lists_are_refused() {
+        let d = Declaration::parse(Path::new("d.xml"), DECL).unwrap();
+        let f = Definition::parse(Path::new("f.xml"), DEF).unwrap();
+        let mut d2 = d.clone();
+        d2.players[1].unum = 11;
+        assert!(TrialSpec::kickoff(&d2, &f, "nao3d", None)
+            .unwrap_err()
+            .contains("twice"));
+        let mut d3 = d.clone();
+        d3.players[3].team = "Third".into();
+        assert!(TrialSpec::kickoff(&d3, &f, "nao3d", None).is_err());
+        assert!(TrialSpec::kickoff(&d, &f, "MagmaOffenburg", None).is_err());
+    }
+}
