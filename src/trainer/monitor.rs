@@ -301,6 +301,7 @@ impl MonitorState {
         let r = self.apply_inner(msg);
         if r.is_err() {
             self.bad_messages += 1;
+            self.scene.invalidate();
         }
         r
     }

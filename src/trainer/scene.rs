@@ -177,7 +177,16 @@ fn tag_of_mesh(mesh: &[u8], materials: &[&[u8]]) -> Tag {
     if !is_torso {
         return Tag::None;
     }
-    let mut tag = AgentTag::default();
+    // the type is in the mesh name (naobody<T>.obj); the matType<T>
+    // material, where present, says the same (type 4 bodies lack it)
+    let mut tag = AgentTag {
+        robot_type: mesh
+            .strip_prefix(b"models/naobody")
+            .and_then(|r| r.strip_suffix(b".obj"))
+            .and_then(parse_u32)
+            .and_then(|n| u8::try_from(n).ok()),
+        ..AgentTag::default()
+    };
     for m in materials {
         match *m {
             b"matLeft" => tag.side = Some(Side::Left),
@@ -202,6 +211,12 @@ impl SceneGraph {
     /// Whether the graph holds a usable scene.
     pub fn is_valid(&self) -> bool {
         self.valid
+    }
+
+    /// Drops the scene until the next full update (after a lost message,
+    /// later differences would apply to a stale scene).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
     }
 
     pub fn node_count(&self) -> usize {
