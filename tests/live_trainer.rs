@@ -1,0 +1,175 @@
+//! The trainer against a real rcssserver3d. Opt-in: set `NAO3D_LIVE=1` and
+//! have rcssserver3d on the PATH; otherwise each test says it skipped and
+//! passes. Every server is started by the test on free ports with a private
+//! HOME and killed by PID at the end.
+
+mod common;
+
+use std::path::Path;
+use std::time::Duration;
+
+use nao3d::trainer::declaration::{Declaration, Definition};
+use nao3d::trainer::fitness::Goal;
+use nao3d::trainer::monitor::{Monitor, PlayMode, TrainerCommand};
+use nao3d::trainer::players::PlayerData;
+use nao3d::trainer::server::{is_installed, LocalServer, ServerError, ServerSettings};
+use nao3d::trainer::trial::{run_kickoff_trials, EndReason, TrialSpec};
+
+fn live() -> bool {
+    let on = std::env::var("NAO3D_LIVE").is_ok_and(|v| v == "1") && is_installed();
+    if !on {
+        eprintln!("skipped: set NAO3D_LIVE=1 with rcssserver3d installed");
+    }
+    on
+}
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    common::fixtures().join("trainer").join(name)
+}
+
+fn brains() -> nao3d::trainer::players::BrainFactory {
+    PlayerData::load(&common::crate_dir())
+        .expect("data files")
+        .brains()
+}
+
+#[tokio::test]
+async fn a_placed_ball_reads_back_within_a_centimetre() {
+    if !live() {
+        return;
+    }
+    let server = LocalServer::start(&ServerSettings::default())
+        .await
+        .expect("server");
+    let mut m = Monitor::connect("127.0.0.1", server.monitor_port())
+        .await
+        .expect("monitor");
+    m.wait_for("a first update", Duration::from_secs(20), |_| true)
+        .await
+        .unwrap();
+    // BeforeKickOff holds the ball at the centre: place it in PlayOn
+    for target in [[1.5, -2.25, 0.042], [-7.3, 4.1, 0.042], [10.0, 0.5, 0.2]] {
+        m.send(&[
+            TrainerCommand::PlayMode(PlayMode::PlayOn),
+            TrainerCommand::Ball {
+                pos: target,
+                vel: Some([0.0; 3]),
+            },
+        ])
+        .unwrap();
+        let s = m
+            .wait_for("the ball", Duration::from_secs(20), |s| {
+                s.ball.is_some_and(|b| (b.x - target[0]).abs() < 0.5)
+            })
+            .await
+            .unwrap();
+        let b = s.ball.unwrap();
+        let d = ((b.x - target[0]).powi(2) + (b.y - target[1]).powi(2) + (b.z - target[2]).powi(2))
+            .sqrt();
+        // a ball placed in the air falls between placement and the update
+        let tol = if target[2] > 0.05 { 0.03 } else { 0.01 };
+        assert!(d < tol, "placed {target:?}, read {b:?}: {d} m");
+        assert_eq!(s.play_mode, Some(PlayMode::PlayOn));
+    }
+    assert_eq!(
+        m.counters()
+            .bad_messages
+            .load(std::sync::atomic::Ordering::Relaxed),
+        0
+    );
+}
+
+#[tokio::test]
+async fn servers_run_in_parallel_and_stop_by_pid() {
+    if !live() {
+        return;
+    }
+    let mut servers = LocalServer::start_many(&ServerSettings::default(), 2)
+        .await
+        .expect("servers");
+    let (a, b) = (&servers[0], &servers[1]);
+    assert_ne!(a.agent_port(), b.agent_port());
+    assert_ne!(a.monitor_port(), b.monitor_port());
+    assert_ne!(a.pid(), b.pid());
+    let log = a.log_path().to_owned();
+    let spark = log.parent().unwrap().join(".simspark/spark.rb");
+    let text = std::fs::read_to_string(&spark).unwrap();
+    assert!(text.contains("$agentSyncMode = true"));
+    assert!(text.contains("$threadedAgentControl = false"));
+    assert!(text.contains("$serverMultiThreadedMode = false"));
+    let pid = a.pid();
+    servers[0].stop();
+    assert!(
+        !Path::new(&format!("/proc/{pid}")).exists(),
+        "pid {pid} still there"
+    );
+    assert!(!log.exists(), "HOME not removed");
+    assert!(servers[1].is_running());
+}
+
+#[tokio::test]
+async fn a_missing_server_names_what_to_install() {
+    let s = ServerSettings {
+        binary: Some("/nonexistent/rcssserver3d".into()),
+        ..ServerSettings::default()
+    };
+    match LocalServer::start(&s).await {
+        Err(e @ ServerError::NotInstalled) => assert!(e.to_string().contains("rcssserver3d 0.7.2")),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[tokio::test]
+async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
+    if !live() {
+        return;
+    }
+    let decl = Declaration::load(&fixture("listing-3.1-declaration.xml")).unwrap();
+    let def = Definition::load(&fixture("kickoff-definition.xml")).unwrap();
+    let mut spec = TrialSpec::kickoff(&decl, &def, "nao3d", None).unwrap();
+    spec.max_time = 3.0;
+    let run = run_kickoff_trials(&spec, &brains(), 2, 1, &|_| {})
+        .await
+        .expect("trials");
+    assert_eq!(run.trials.len(), 2);
+    for t in &run.trials {
+        // today's players hold their stance: no goal, the attempt runs out
+        assert_eq!(t.outcome.goal, Goal::None, "{t:?}");
+        assert_eq!(t.end, EndReason::MaxTime, "{t:?}");
+        assert!(t.outcome.time >= 3.0 && t.outcome.time < 3.2, "{t:?}");
+        assert_eq!(t.fitness, 0.0);
+        // the ball rested at the centre spot
+        assert!((t.outcome.max_height - 0.042).abs() < 0.005, "{t:?}");
+    }
+}
+
+#[tokio::test]
+async fn a_thrown_ball_goal_is_timed_and_measured() {
+    if !live() {
+        return;
+    }
+    let decl = Declaration::load(&fixture("thrown-ball-declaration.xml")).unwrap();
+    let def = Definition::load(&fixture("empty-definition.xml")).unwrap();
+    let spec = TrialSpec::kickoff(&decl, &def, "nao3d", None).unwrap();
+    let run = run_kickoff_trials(&spec, &brains(), 2, 2, &|_| {})
+        .await
+        .expect("trials");
+    assert_eq!(run.servers, 2);
+    let mut servers: Vec<usize> = run.trials.iter().map(|t| t.server).collect();
+    servers.sort();
+    servers.dedup();
+    assert_eq!(servers.len(), 2, "both servers ran attempts");
+    for t in &run.trials {
+        assert_eq!(t.outcome.goal, Goal::Scored, "{t:?}");
+        assert_eq!(t.end, EndReason::Goal);
+        // 4 m at 7 m/s
+        assert!(t.outcome.time > 0.3 && t.outcome.time < 1.5, "{t:?}");
+        // thrown up from 0.3 m at 2 m/s: apex about 0.5 m
+        assert!(
+            t.outcome.max_height > 0.35 && t.outcome.max_height < 0.6,
+            "{t:?}"
+        );
+        // eq. 4.2, t <= 10: f = g h
+        assert!((t.fitness - t.outcome.max_height).abs() < 1e-12, "{t:?}");
+    }
+}
