@@ -173,3 +173,89 @@ async fn a_thrown_ball_goal_is_timed_and_measured() {
         assert!((t.fitness - t.outcome.max_height).abs() < 1e-12, "{t:?}");
     }
 }
+
+#[tokio::test]
+async fn the_referee_kicks_off_both_halves_and_reports_the_score() {
+    if !live() {
+        return;
+    }
+    use nao3d::protocol::{RobotType, Side};
+    use nao3d::trainer::players::{field, PlayerKind, PlayerSpec};
+    use nao3d::trainer::referee::referee;
+    let server = LocalServer::start(&ServerSettings::default())
+        .await
+        .expect("server");
+    let mut m = Monitor::connect("127.0.0.1", server.monitor_port())
+        .await
+        .expect("monitor");
+    let spec = |team: &str, unum, side| PlayerSpec {
+        team: team.into(),
+        unum,
+        robot_type: RobotType::new(0).unwrap(),
+        side,
+        kind: PlayerKind::Ours,
+    };
+    let specs = [spec("home", 2, Side::Left), spec("away", 2, Side::Right)];
+    let _players = field(
+        &mut m,
+        "127.0.0.1",
+        server.agent_port(),
+        &specs,
+        &brains(),
+        Duration::from_secs(20),
+        None,
+    )
+    .await
+    .expect("players");
+    // a second monitor fast-forwards the clock and scores a goal, so the
+    // test needs seconds, not a 600 s match
+    let mut helper = Monitor::connect("127.0.0.1", server.monitor_port())
+        .await
+        .expect("second monitor");
+    let driver = tokio::spawn(async move {
+        let mut phase = 0;
+        while let Ok(s) = helper.next().await {
+            match (phase, s.play_mode) {
+                (0, Some(PlayMode::PlayOn | PlayMode::KickOffLeft))
+                    if s.half == Some(1) || s.half.is_none() =>
+                {
+                    helper
+                        .send_raw("(playMode PlayOn)(ball (pos 11 0.3 0.3) (vel 7 0 2))")
+                        .unwrap();
+                    phase = 1;
+                }
+                (1, Some(PlayMode::KickOffRight)) => {
+                    // after the goal's pause the server kicks off itself
+                    helper.send(&[TrainerCommand::Time(299.0)]).unwrap();
+                    phase = 2;
+                }
+                (2, Some(PlayMode::KickOffRight | PlayMode::PlayOn)) if s.time > 300.0 => {
+                    helper.send(&[TrainerCommand::Time(599.0)]).unwrap();
+                    phase = 3;
+                }
+                _ => {}
+            }
+            if s.play_mode == Some(PlayMode::GameOver) {
+                break;
+            }
+        }
+    });
+    let report = tokio::time::timeout(
+        Duration::from_secs(120),
+        referee(&mut m, Duration::from_millis(300)),
+    )
+    .await
+    .expect("the match ends")
+    .expect("referee");
+    driver.abort();
+    assert!(report.finished, "{report:?}");
+    assert_eq!(report.kick_offs_sent, 2, "{report:?}");
+    assert_eq!(
+        (report.score.left, report.score.right),
+        (1, 0),
+        "{report:?}"
+    );
+    assert_eq!(report.goals.len(), 1);
+    assert_eq!(report.team_left.as_deref(), Some("home"));
+    assert_eq!(report.team_right.as_deref(), Some("away"));
+}

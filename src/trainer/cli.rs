@@ -78,7 +78,9 @@ pub struct CommonArgs {
     pub server_binary: Option<PathBuf>,
 }
 
-fn runtime() -> Option<tokio::runtime::Runtime> {
+/// A current-thread runtime (as the player uses), or `None` after logging
+/// why not.
+pub fn runtime() -> Option<tokio::runtime::Runtime> {
     match tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()

@@ -570,6 +570,22 @@ pub struct MonitorCounters {
     pub parse_nanos: AtomicU64,
 }
 
+/// Sends trainer commands on a [`Monitor`]'s connection.
+#[derive(Debug, Clone)]
+pub struct CommandSender(mpsc::UnboundedSender<String>);
+
+impl CommandSender {
+    /// Queues commands to go out as one message, in order.
+    pub fn send(&self, commands: &[TrainerCommand]) -> Result<(), MonitorError> {
+        self.send_raw(encode_commands(commands))
+    }
+
+    /// Queues a message as written.
+    pub fn send_raw(&self, text: impl Into<String>) -> Result<(), MonitorError> {
+        self.0.send(text.into()).map_err(|_| MonitorError::Closed)
+    }
+}
+
 /// A connected monitor client (see the module doc).
 pub struct Monitor {
     commands: mpsc::UnboundedSender<String>,
@@ -616,14 +632,18 @@ impl Monitor {
 
     /// Queues commands to go out as one message, in order.
     pub fn send(&self, commands: &[TrainerCommand]) -> Result<(), MonitorError> {
-        self.send_raw(encode_commands(commands))
+        self.commander().send(commands)
     }
 
     /// Queues a message as written (e.g. a declaration's `Command`).
     pub fn send_raw(&self, text: impl Into<String>) -> Result<(), MonitorError> {
-        self.commands
-            .send(text.into())
-            .map_err(|_| MonitorError::Closed)
+        self.commander().send_raw(text)
+    }
+
+    /// A handle that sends commands on this connection from elsewhere
+    /// (another task) while the owner reads.
+    pub fn commander(&self) -> CommandSender {
+        CommandSender(self.commands.clone())
     }
 
     /// The next snapshot, in order.

@@ -138,15 +138,8 @@ pub fn run_monitor(a: MonitorArgs) -> ExitCode {
         }
         return ExitCode::SUCCESS;
     }
-    let rt = match tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-    {
-        Ok(r) => r,
-        Err(e) => {
-            error!("cannot start the runtime: {e}");
-            return ExitCode::FAILURE;
-        }
+    let Some(rt) = super::cli::runtime() else {
+        return ExitCode::FAILURE;
     };
     match rt.block_on(live(&a, &mut out)) {
         Ok(()) => ExitCode::SUCCESS,
