@@ -5,7 +5,8 @@
 //!
 //! A [`Worker`] owns one local server and its monitor, and runs attempts on
 //! it one after another: reset the game (`BeforeKickOff`, time 0, score 0:0),
-//! field the players fresh (one after another), let them beam and settle,
+//! field fresh players (one after another; those of the last attempt leave
+//! one at a time, so the server is never empty), let them beam and settle,
 //! send the declaration's command (`(kickOff Left)`), then watch the monitor
 //! until a goal (the score changes), the ball leaves play or a foul stops it
 //! (any set-piece play mode), or `MaxTime` game seconds pass; then
@@ -17,6 +18,7 @@
 use std::cell::{Cell, RefCell};
 use std::time::{Duration, Instant};
 
+use futures_util::future::LocalBoxFuture;
 use serde::Serialize;
 use tracing::{debug, info, warn};
 
@@ -246,6 +248,48 @@ impl Worker {
             .await?)
     }
 
+    /// Prepares an attempt: resets the game, fields fresh players (the
+    /// last attempt's are replaced one by one, see [`Fielded::refresh`]) and
+    /// lets them settle for `settle_updates` monitor updates.
+    pub async fn prepare(
+        &mut self,
+        players: &[PlayerSpec],
+        brains: &BrainFactory,
+        join_timeout: Duration,
+        settle_updates: u32,
+    ) -> Result<Fielded, TrialError> {
+        self.reset().await?;
+        let port = self.server.agent_port();
+        let fielded = match self.players.take() {
+            Some(mut p) if p.specs == players => {
+                p.refresh(&mut self.monitor, "127.0.0.1", port, brains, join_timeout)
+                    .await?;
+                p
+            }
+            _ => {
+                field(
+                    &mut self.monitor,
+                    "127.0.0.1",
+                    port,
+                    players,
+                    brains,
+                    join_timeout,
+                    None,
+                )
+                .await?
+            }
+        };
+        for _ in 0..settle_updates {
+            self.monitor.next().await?;
+        }
+        Ok(fielded)
+    }
+
+    /// Keeps the players for the next attempt.
+    pub fn keep(&mut self, players: Fielded) {
+        self.players = Some(players);
+    }
+
     /// Runs one kick-off attempt (see the module doc).
     pub async fn kickoff_attempt(
         &mut self,
@@ -254,36 +298,14 @@ impl Worker {
         index: usize,
     ) -> Result<TrialResult, TrialError> {
         let started = Instant::now();
-        self.reset().await?;
-        let port = self.server.agent_port();
-        let mut players = match self.players.take() {
-            Some(mut p) if p.specs == spec.players => {
-                p.refresh(
-                    &mut self.monitor,
-                    "127.0.0.1",
-                    port,
-                    brains,
-                    spec.join_timeout,
-                )
-                .await?;
-                p
-            }
-            _ => {
-                field(
-                    &mut self.monitor,
-                    "127.0.0.1",
-                    port,
-                    &spec.players,
-                    brains,
-                    spec.join_timeout,
-                    None,
-                )
-                .await?
-            }
-        };
-        for _ in 0..spec.settle_updates {
-            self.monitor.next().await?;
-        }
+        let mut players = self
+            .prepare(
+                &spec.players,
+                brains,
+                spec.join_timeout,
+                spec.settle_updates,
+            )
+            .await?;
         let setup_seconds = started.elapsed().as_secs_f64();
         self.monitor.send_raw(spec.command.clone())?;
         let wall_limit = Duration::from_secs_f64(60.0 + 10.0 * spec.max_time);
@@ -335,7 +357,7 @@ impl Worker {
                 break (Goal::None, EndReason::MaxTime, t);
             }
         };
-        self.players = Some(players);
+        self.keep(players);
         let outcome = KickOffOutcome {
             goal,
             time,
@@ -378,11 +400,54 @@ pub async fn run_kickoff_trials(
     servers: usize,
     on_result: &dyn Fn(&TrialResult),
 ) -> Result<TrialRun, TrialError> {
+    let attempt = |mut w: Worker,
+                   index: usize|
+     -> LocalBoxFuture<'_, (Worker, Result<TrialResult, TrialError>)> {
+        Box::pin(async move {
+            let r = w.kickoff_attempt(spec, brains, index).await;
+            (w, r)
+        })
+    };
+    let run = run_attempts(&spec.server, n, servers, &attempt, on_result).await?;
+    Ok(TrialRun {
+        name: spec.name.clone(),
+        trials: run.results,
+        servers: run.servers,
+        wall_seconds: run.wall_seconds,
+        startup_seconds: run.startup_seconds,
+    })
+}
+
+/// Results of [`run_attempts`], in attempt order.
+#[derive(Debug, Clone)]
+pub struct Attempts<R> {
+    pub results: Vec<R>,
+    pub servers: usize,
+    pub wall_seconds: f64,
+    pub startup_seconds: f64,
+}
+
+/// One attempt: takes the worker and the attempt's index, gives the worker
+/// back with the result.
+pub type Attempt<'a, R> =
+    dyn Fn(Worker, usize) -> LocalBoxFuture<'a, (Worker, Result<R, TrialError>)> + 'a;
+
+/// The shared harness of trials and benches: starts `servers` workers and
+/// lets each take attempts `0..n` from a shared counter until none is left.
+/// A failed attempt restarts its worker's server and is tried again, twice
+/// at most.
+pub async fn run_attempts<'a, R>(
+    settings: &ServerSettings,
+    n: usize,
+    servers: usize,
+    attempt: &Attempt<'a, R>,
+    on_result: &dyn Fn(&R),
+) -> Result<Attempts<R>, TrialError> {
     let servers = servers.clamp(1, n.max(1));
     let started = Instant::now();
     let mut workers = Vec::with_capacity(servers);
     for id in 0..servers {
-        workers.push(Worker::start(id, &spec.server).await?);
+        workers.push(Worker::start(id, settings).await?);
     }
     let startup_seconds = started.elapsed().as_secs_f64();
     info!(servers, startup_seconds, "servers up");
@@ -400,10 +465,12 @@ pub async fn run_kickoff_trials(
                 next.set(index + 1);
                 let mut tries = 0;
                 loop {
-                    match w.kickoff_attempt(spec, brains, index).await {
+                    let (back, r) = attempt(w, index).await;
+                    w = back;
+                    match r {
                         Ok(r) => {
                             on_result(&r);
-                            results.borrow_mut().push(r);
+                            results.borrow_mut().push((index, r));
                             break;
                         }
                         Err(e) if tries < 2 => {
@@ -414,7 +481,7 @@ pub async fn run_kickoff_trials(
                             );
                             let id = w.id;
                             drop(w);
-                            w = Worker::start(id, &spec.server).await?;
+                            w = Worker::start(id, settings).await?;
                         }
                         Err(e) => return Err(e),
                     }
@@ -426,11 +493,10 @@ pub async fn run_kickoff_trials(
     for o in outcomes {
         o?;
     }
-    let mut trials = results.into_inner();
-    trials.sort_by_key(|r| r.index);
-    Ok(TrialRun {
-        name: spec.name.clone(),
-        trials,
+    let mut results = results.into_inner();
+    results.sort_by_key(|(i, _)| *i);
+    Ok(Attempts {
+        results: results.into_iter().map(|(_, r)| r).collect(),
         servers,
         wall_seconds: started.elapsed().as_secs_f64(),
         startup_seconds,
