@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::skills::joint_control::{JointControlGains, JointController};
 use crate::skills::stand::StandPose;
-use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
+use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
 use crate::strategy::formation::BeamFormation;
 use crate::strategy::{Decision, Order, Strategy};
 use crate::world::{World, WorldConfig};
@@ -33,6 +33,8 @@ pub struct Brain {
     scripted: Option<Order>,
     orders: Option<tokio::sync::watch::Receiver<Order>>,
     world: World,
+    /// The heading a [`Order::WalkStraight`] holds, team frame, rad.
+    held_heading: Option<f64>,
 }
 
 impl Brain {
@@ -68,6 +70,7 @@ impl Brain {
                 unum: Some(unum),
                 side: None,
             }),
+            held_heading: None,
         }
     }
 
@@ -152,6 +155,23 @@ impl Brain {
         }
     }
 
+    /// The command with a turn that holds the heading the torso had when
+    /// the straight walk began (proportional, within the walk's limits).
+    fn hold_heading(&mut self, c: WalkCommand) -> WalkCommand {
+        /// Turn rate per radian of heading error, 1/s.
+        const HEADING_GAIN: f64 = 1.5;
+        let Some(now) = self.world.torso_heading() else {
+            return WalkCommand { turn: 0.0, ..c };
+        };
+        let held = *self.held_heading.get_or_insert(now);
+        let error = (held - now + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        WalkCommand {
+            turn: HEADING_GAIN * error,
+            ..c
+        }
+    }
+
     fn beam_allowed(&self) -> bool {
         self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
@@ -167,8 +187,14 @@ impl Brain {
         let Decision { order, beam, say } = decision;
         let request = match order {
             Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
+            Order::WalkStraight(c) if !self.beam_allowed() => {
+                WalkRequest::Walk(self.hold_heading(c))
+            }
             _ => WalkRequest::Stand,
         };
+        if !matches!(order, Order::WalkStraight(_)) || self.beam_allowed() {
+            self.held_heading = None;
+        }
         let walk = self.walk.step(request, self.gyro);
         self.action.joint_speeds = self
             .controller
@@ -186,7 +212,6 @@ impl Brain {
 mod tests {
     use super::*;
     use crate::protocol::parse;
-    use crate::skills::walk::WalkCommand;
 
     fn brain() -> Brain {
         Brain::new(

@@ -20,6 +20,10 @@ pub enum Order {
     Stand,
     /// Walk with this command, robot frame.
     Walk(WalkCommand),
+    /// Walk with this command's forward and sideways speeds, holding the
+    /// heading the torso had when the order began (the command's turn is
+    /// ignored): straight lines for benches and approaches.
+    WalkStraight(WalkCommand),
 }
 
 /// One cycle's decision.

@@ -34,6 +34,9 @@ pub struct BenchArgs {
 pub enum BenchKind {
     /// Stand still for S seconds: falls and torso height, from the monitor.
     Stand(StandArgs),
+    /// Walk from standing: speed along the commanded direction, drift,
+    /// turn rate, falls.
+    Walk(super::walk_bench::WalkArgs),
 }
 
 #[derive(Debug, Args)]
@@ -250,6 +253,7 @@ pub async fn stand_attempt(
 pub fn run_bench(a: BenchArgs) -> ExitCode {
     match a.what {
         BenchKind::Stand(s) => run_stand(s),
+        BenchKind::Walk(w) => super::walk_bench::run_walk(w),
     }
 }
 

@@ -16,3 +16,4 @@ pub mod report;
 pub mod scene;
 pub mod server;
 pub mod trial;
+pub mod walk_bench;

@@ -21,7 +21,10 @@ use crate::agent::config::ConfigError;
 use crate::agent::player::{self, PlayerConfig};
 use crate::protocol::{RobotType, Side};
 use crate::skills::stand::StandPose;
+use crate::skills::joint_control::JointControlGains;
+use crate::skills::walk::WalkParameterSet;
 use crate::strategy::formation::BeamFormation;
+use crate::strategy::Order;
 
 /// One player to field.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +56,11 @@ pub type BrainFactory = Arc<dyn Fn(&PlayerSpec) -> Brain + Send + Sync>;
 pub struct PlayerData {
     pub stand: StandPose,
     pub formation: BeamFormation,
+    pub walk: WalkParameterSet,
+    pub joint_control: JointControlGains,
+    /// A fixed order for every player (skill benches), in place of
+    /// strategy's.
+    pub order: Option<Order>,
 }
 
 impl PlayerData {
@@ -61,18 +69,29 @@ impl PlayerData {
         Ok(PlayerData {
             stand: StandPose::load(&dir.join("params/stand.toml"))?,
             formation: BeamFormation::load(&dir.join("formations/beam.toml"))?,
+            walk: WalkParameterSet::load(&dir.join("params/walk.toml"))?,
+            joint_control: JointControlGains::load(&dir.join("params/joint_control.toml"))?,
+            order: None,
         })
     }
 
-    /// A factory of today's brain: beam to the formation, hold the stand.
+    /// A factory of our brain with these data files (and [`Self::order`]
+    /// in place of strategy's when set).
     pub fn brains(self) -> BrainFactory {
         Arc::new(move |spec: &PlayerSpec| {
-            Brain::new(
+            let mut brain = Brain::new(
                 spec.robot_type,
                 spec.unum,
                 self.stand.clone(),
                 self.formation.clone(),
             )
+            .with_team(&spec.team)
+            .with_walk_parameters(&self.walk)
+            .with_joint_control(self.joint_control);
+            if let Some(order) = self.order {
+                brain.set_order(order);
+            }
+            brain
         })
     }
 }
