@@ -50,9 +50,12 @@ pub enum Posture {
 
 impl Posture {
     /// A classification for a world model that has nothing better: from
-    /// the vertical ("up") as seen in the torso frame — the accelerometer
-    /// reads about (0, 0, 9.81) upright and still (protocol.md §4), so its
-    /// direction, filtered, will do. Lying face down the torso's front
+    /// the vertical ("up") as seen in the crate's torso frame (x forward,
+    /// y left, z up) — the accelerometer reads about (0, 0, 9.81) upright
+    /// and still (protocol.md §4), so its direction, low-pass filtered, will
+    /// do. Note: the ACC perceptor reports in the scene's body frame (x
+    /// right, y forward; checked live: lying face down reads y ≈ -8), so
+    /// `up = (acc.y, -acc.x, acc.z)`. Lying face down the torso's front
     /// (+x) points at the ground, so up is -x; face up +x; left side down
     /// up is -y; right side down +y.
     pub fn classify(up_in_torso: nalgebra::Vector3<f64>, params: &GetUpParams) -> Posture {
