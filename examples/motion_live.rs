@@ -244,6 +244,8 @@ async fn trial(port: u16, scenario: &str, ty: RobotType, unum: u8) -> Result<Str
             let mut done = None;
             let mut log = Vec::new();
             let mut last_kind = String::new();
+            let mut min_tilt: f64 = 180.0;
+            let mut recent: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
             let trace = std::env::var_os("MOTION_TRACE").is_some();
             for k in 0..1000u32 {
                 let posture = Posture::classify(bot.up, &params);
@@ -261,14 +263,19 @@ async fn trial(port: u16, scenario: &str, ty: RobotType, unum: u8) -> Result<Str
                     .next()
                     .unwrap_or("")
                     .to_owned();
-                if trace && k % 5 == 0 && started.is_some() && k < started.unwrap_or(0) + 120 {
+                if trace && k % 5 == 0 && started.is_some() && k < started.unwrap_or(0) + 250 {
+                    let deg = |j: JointId| bot.angles[j].unwrap_or(0.0).to_degrees();
                     eprintln!(
-                        "{:.2} {kind} tilt {:5.1} up ({:5.2} {:5.2} {:5.2})",
+                        "{:.2} {kind} tilt {:5.1} up ({:5.2} {:5.2} {:5.2}) sh {:4.0} hip {:4.0} knee {:4.0} ankle {:4.0}",
                         f64::from(k) * CYCLE,
                         bot.tilt().to_degrees(),
                         bot.up.x / 9.81,
                         bot.up.y / 9.81,
-                        bot.up.z / 9.81
+                        bot.up.z / 9.81,
+                        deg(JointId::LeftShoulderPitch),
+                        deg(JointId::LeftHipPitch),
+                        deg(JointId::LeftKneePitch),
+                        deg(JointId::LeftAnklePitch),
                     );
                 }
                 if kind != last_kind {
@@ -279,6 +286,16 @@ async fn trial(port: u16, scenario: &str, ty: RobotType, unum: u8) -> Result<Str
                     && matches!(state, GetUp::Rising { .. } | GetUp::Rolling { .. })
                 {
                     started = Some(k);
+                }
+                if matches!(state, GetUp::Rising { .. }) {
+                    recent.push_back(bot.tilt().to_degrees());
+                    if recent.len() > 15 {
+                        recent.pop_front();
+                        let mean = recent.iter().sum::<f64>() / recent.len() as f64;
+                        min_tilt = min_tilt.min(mean);
+                    }
+                } else {
+                    recent.clear();
                 }
                 match out {
                     Some(s) => bot.cycle(&s.targets, Some(&s.speeds), None).await?,
@@ -294,11 +311,16 @@ async fn trial(port: u16, scenario: &str, ty: RobotType, unum: u8) -> Result<Str
                         break;
                     }
                 }
+                if matches!(state, GetUp::GaveUp { .. })
+                    && std::env::var_os("MOTION_ONCE").is_some()
+                {
+                    break;
+                }
             }
             let upright = bot.tilt().to_degrees() < 20.0;
             let secs = |k: Option<u32>| k.map_or(-1.0, |k| f64::from(k) * CYCLE);
             Ok(format!(
-                "{{\"scenario\":\"{scenario}\",\"type\":{},\"lying\":\"{lying:?}\",\"motion_start_s\":{:.2},\"idle_s\":{:.2},\"upright_after\":{upright},\"final_tilt_deg\":{:.1},\"log\":\"{}\"}}",
+                "{{\"scenario\":\"{scenario}\",\"type\":{},\"lying\":\"{lying:?}\",\"motion_start_s\":{:.2},\"idle_s\":{:.2},\"upright_after\":{upright},\"final_tilt_deg\":{:.1},\"min_tilt_deg\":{min_tilt:.1},\"log\":\"{}\"}}",
                 ty.id(),
                 secs(started),
                 secs(done),
