@@ -39,6 +39,8 @@ const fn seg(ax: f64, ay: f64, bx: f64, by: f64) -> FieldLine {
 /// Circle vertex k (0..10) of the centre circle, at 36 k degrees
 /// (`fieldring.rsg` lists the cosines and sines literally).
 const fn ring(k: usize) -> (f64, f64) {
+    // Copied digit for digit from fieldring.rsg, more than f64 holds.
+    #[allow(clippy::excessive_precision)]
     const C: [(f64, f64); 10] = [
         (1.0, 0.0),
         (0.809_016_994_374_947_45, 0.587_785_252_292_473_14),

@@ -142,7 +142,7 @@ impl Observations {
     pub fn from_vision(v: &Vision, side: Side) -> Observations {
         let mut o = Observations::default();
         for l in Landmark::ALL {
-            if let Some(p) = v.landmark(l).filter(|p| polar_ok(p)) {
+            if let Some(p) = v.landmark(l).filter(polar_ok) {
                 o.landmarks.push(SeenLandmark {
                     landmark: l,
                     point: SeenPoint::new(&p),
@@ -295,7 +295,7 @@ fn associate(pose: &Pose, s: &SeenSegment) -> Option<(usize, f64)> {
     let mut best: Option<(usize, f64)> = None;
     for (i, l) in LINES.iter().enumerate() {
         let c = segment_distance2(l, pa.x, pa.y) * wa + segment_distance2(l, pb.x, pb.y) * wb;
-        if best.is_none_or(|(_, bc)| c < bc) {
+        if best.map_or(true, |(_, bc)| c < bc) {
             best = Some((i, c));
         }
     }
@@ -450,7 +450,7 @@ pub fn solve(
         let d = h.cholesky()?.solve(&(-nrm.g));
         pose = apply(&pose, &d);
         let moved = Vector3::new(d[3], d[4], d[5]).norm() + Vector3::new(d[0], d[1], d[2]).norm();
-        reassociate = it == 0 && moved > 0.02;
+        reassociate = it < 3 && moved > 0.02;
         // The last step's normal equations stand for the solution's
         // information and cost once the step is this small (0.1 mm, 0.006 deg).
         if moved < 1e-4 {
@@ -478,7 +478,9 @@ pub fn init_from_landmarks(obs: &Observations, rot_guess: &Matrix3<f64>) -> Opti
     let mut sw = 0.0;
     let mut cv = Vector3::zeros();
     let mut cw = Vector3::zeros();
-    let v: SmallVec<[(Vector3<f64>, Vector3<f64>, f64); 8]> = obs
+    // (seen point levelled by the guess, known point, weight)
+    type Pair = (Vector3<f64>, Vector3<f64>, f64);
+    let v: SmallVec<[Pair; 8]> = obs
         .landmarks
         .iter()
         .map(|l| {
@@ -723,7 +725,7 @@ impl Localizer {
             };
             best = solve(obs, self.camera, Some(&prior), 6);
         }
-        let doubtful = best.is_none_or(|s| !s.consistent(DOUBT_COST));
+        let doubtful = best.map_or(true, |s| !s.consistent(DOUBT_COST));
         if doubtful {
             tracing::trace!(
                 cost = best.map(|s| s.normalized_cost()),
@@ -736,7 +738,7 @@ impl Localizer {
                 ups.push(u);
             }
             if let Some(fresh) = fresh_solve(obs, &ups, self.valid) {
-                if best.is_none_or(|b| fresh.normalized_cost() < b.normalized_cost()) {
+                if best.map_or(true, |b| fresh.normalized_cost() < b.normalized_cost()) {
                     if self.valid {
                         tracing::debug!(cost = fresh.normalized_cost(), "localization reset");
                     }
@@ -823,7 +825,7 @@ fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Opti
     };
     let mut best: Option<Solution> = None;
     let mut consider = |s: Solution| {
-        if best.is_none_or(|b| s.normalized_cost() < b.normalized_cost()) {
+        if best.map_or(true, |b| s.normalized_cost() < b.normalized_cost()) {
             best = Some(s);
         }
     };
@@ -986,6 +988,9 @@ mod tests {
         let best = starts
             .iter()
             .filter_map(|p| solve(&obs, *p, None, 10))
+            // A start that leaves lines unmatched has fewer residuals, not
+            // a better fit: compare only starts that explain every line.
+            .filter(|s| s.matched_lines == obs.lines.len())
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .unwrap();
         assert!(

@@ -151,7 +151,9 @@ pub struct TypeParams {
     pub toe_length: Option<f64>,
 }
 
-/// `$MaxAbsJointSpeed` of the rsg files: pi * 351.77 / 180 rad/s.
+/// `$MaxAbsJointSpeed` of the rsg files: pi * 351.77 / 180 rad/s, with the
+/// files' own 8-digit pi.
+#[allow(clippy::approx_constant)]
 pub const DEFAULT_MAX_SPEED: f64 = 3.14159265 * (351.77 / 180.0);
 
 impl TypeParams {
@@ -273,37 +275,11 @@ impl RobotModel {
         );
 
         // naoarm.rsg; LRFactor = -1 for the left side, +1 for the right.
+        // Body::ALL and JointId::ALL list each limb's bodies and joints in
+        // chain order: left arm 3..7 / 2..6, right arm 7..11 / 6..10.
         for (lr, bodies, joints) in [
-            (
-                -1.0,
-                [
-                    Body::LeftShoulder,
-                    Body::LeftUpperArm,
-                    Body::LeftElbow,
-                    Body::LeftLowerArm,
-                ],
-                [
-                    JointId::LeftShoulderPitch,
-                    JointId::LeftShoulderRoll,
-                    JointId::LeftElbowYaw,
-                    JointId::LeftElbowRoll,
-                ],
-            ),
-            (
-                1.0,
-                [
-                    Body::RightShoulder,
-                    Body::RightUpperArm,
-                    Body::RightElbow,
-                    Body::RightLowerArm,
-                ],
-                [
-                    JointId::RightShoulderPitch,
-                    JointId::RightShoulderRoll,
-                    JointId::RightElbowYaw,
-                    JointId::RightElbowRoll,
-                ],
-            ),
+            (-1.0, &Body::ALL[3..7], &JointId::ALL[2..6]),
+            (1.0, &Body::ALL[7..11], &JointId::ALL[6..10]),
         ] {
             set(
                 bodies[0],
@@ -358,57 +334,21 @@ impl RobotModel {
             Some(_) => foot_len * 0.5 - 0.05,
             None => 0.03,
         };
+        // Legs: left 11..18 / 10..17, right 18..25 / 17..24.
         for (lr, b, j) in [
-            (
-                -1.0,
-                [
-                    Body::LeftHip1,
-                    Body::LeftHip2,
-                    Body::LeftThigh,
-                    Body::LeftShank,
-                    Body::LeftAnkle,
-                    Body::LeftFoot,
-                    Body::LeftToe,
-                ],
-                [
-                    JointId::LeftHipYawPitch,
-                    JointId::LeftHipRoll,
-                    JointId::LeftHipPitch,
-                    JointId::LeftKneePitch,
-                    JointId::LeftAnklePitch,
-                    JointId::LeftAnkleRoll,
-                    JointId::LeftToePitch,
-                ],
-            ),
-            (
-                1.0,
-                [
-                    Body::RightHip1,
-                    Body::RightHip2,
-                    Body::RightThigh,
-                    Body::RightShank,
-                    Body::RightAnkle,
-                    Body::RightFoot,
-                    Body::RightToe,
-                ],
-                [
-                    JointId::RightHipYawPitch,
-                    JointId::RightHipRoll,
-                    JointId::RightHipPitch,
-                    JointId::RightKneePitch,
-                    JointId::RightAnklePitch,
-                    JointId::RightAnkleRoll,
-                    JointId::RightToePitch,
-                ],
-            ),
+            (-1.0, &Body::ALL[11..18], &JointId::ALL[10..17]),
+            (1.0, &Body::ALL[18..25], &JointId::ALL[17..24]),
         ] {
+            // The files' axis literally; `set` normalizes it.
+            #[allow(clippy::approx_constant)]
+            let yaw_pitch_axis = from_rsg(-0.7071, 0.0, lr * 0.7071);
             set(
                 b[0],
                 Body::Torso,
                 Some(j[0]),
                 from_rsg(lr * p.hip1_rel_torso_x, -0.01, p.hip1_rel_torso_z),
                 Vector3::zeros(),
-                from_rsg(-0.7071, 0.0, lr * 0.7071),
+                yaw_pitch_axis,
                 Shape::None,
                 true,
                 0.09,
@@ -542,6 +482,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn limb_slices_name_the_right_bodies_and_joints() {
+        let m = RobotModel::new(RobotType::new(4).unwrap());
+        assert_eq!(
+            m.link(Body::LeftLowerArm).joint,
+            Some(JointId::LeftElbowRoll)
+        );
+        assert_eq!(
+            m.link(Body::RightShoulder).joint,
+            Some(JointId::RightShoulderPitch)
+        );
+        assert_eq!(m.link(Body::LeftHip1).joint, Some(JointId::LeftHipYawPitch));
+        assert_eq!(m.link(Body::RightToe).joint, Some(JointId::RightToePitch));
+        assert_eq!(m.link(Body::RightFoot).joint, Some(JointId::RightAnkleRoll));
+        // Right limbs sit on the right (-y).
+        assert!(m.link(Body::RightShoulder).offset.y < 0.0);
+        assert!(m.link(Body::LeftHip1).offset.y > 0.0);
     }
 
     #[test]
