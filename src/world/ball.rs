@@ -16,6 +16,9 @@ use super::field::BALL_RADIUS;
 
 /// Time constant of the rolling ball's speed decay, s.
 pub const TAU: f64 = 1.0 / 1.15;
+/// Acceleration noise of the rolling model, m/s² (tuned on the recordings:
+/// lower makes a still ball's velocity quieter, kicks reset anyway).
+pub const ACCEL_NOISE: f64 = 0.5;
 /// Below this speed the ball counts as still, m/s.
 pub const STILL_SPEED: f64 = 0.05;
 
@@ -112,8 +115,9 @@ impl Ball {
             0.0, 0.0, 0.0, decay,
         );
         self.x = f * self.x;
-        // Acceleration noise of 1 m/s² (bumps, uneven rolls).
-        let q = 1.0 * dt;
+        // White acceleration noise (bumps, uneven rolls); kicks are caught
+        // by the innovation gate in `observe`.
+        let q = ACCEL_NOISE * ACCEL_NOISE * dt;
         let qm = Matrix4::from_diagonal(&Vector4::new(
             q * dt * dt / 3.0 + 1e-6,
             q * dt * dt / 3.0 + 1e-6,
