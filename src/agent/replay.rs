@@ -52,6 +52,9 @@ pub struct ReplayLine<'a> {
     /// Whether this message had vision and how many landmarks + lines.
     pub vision: bool,
     pub marks: usize,
+    /// Distance (m) and angle (deg) the last vision solve moved the camera
+    /// from its prediction.
+    pub innovation: Option<[f64; 2]>,
 }
 
 /// A player in a replay line.
@@ -189,6 +192,11 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
             our_play_mode: world.game.play_mode().map(|m| m.name()),
             vision: world.had_vision,
             marks: world.marks,
+            innovation: world
+                .localizer
+                .innovation
+                .filter(|_| world.had_vision && world.localizer.seen_this_cycle)
+                .map(|(d, a)| [round(d, 4), round(a.to_degrees(), 3)]),
         };
         serde_json::to_writer(&mut *out, &record)?;
         out.write_all(b"\n")?;

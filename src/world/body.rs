@@ -79,7 +79,11 @@ impl OrientationFilter {
             }
         }
         let dq = UnitQuaternion::from_scaled_axis(w * dt);
-        self.q = UnitQuaternion::new_normalize(*(self.q * dq).quaternion());
+        let q = UnitQuaternion::new_normalize(*(self.q * dq).quaternion());
+        // A NaN would stay forever; keep the last good orientation instead.
+        if q.coords.iter().all(|v| v.is_finite()) {
+            self.q = q;
+        }
     }
 
     /// World up in the torso frame.
@@ -186,7 +190,13 @@ impl Body {
             FootSensor::LeftToe,
             FootSensor::RightToe,
         ] {
-            self.feet[s.index()] = match p.foot_pressure[s.index()] {
+            let fp = p.foot_pressure[s.index()].filter(|fp| {
+                fp.center
+                    .iter()
+                    .chain(fp.force.iter())
+                    .all(|v| v.is_finite())
+            });
+            self.feet[s.index()] = match fp {
                 Some(fp) => FootContact {
                     in_contact: true,
                     center: from_rsg(fp.center.x, fp.center.y, fp.center.z),

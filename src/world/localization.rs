@@ -167,8 +167,11 @@ impl Observations {
     }
 }
 
-fn polar_ok(p: &Polar) -> bool {
-    p.distance.is_finite() && p.azimuth.is_finite() && p.elevation.is_finite() && p.distance > 0.05
+/// Whether a seen point is usable: finite, and nearer than anything on the
+/// field could be (the diagonal is 36 m; the server drops points nearer than
+/// 0.1 m).
+pub fn polar_ok(p: &Polar) -> bool {
+    p.azimuth.is_finite() && p.elevation.is_finite() && p.distance > 0.05 && p.distance < 100.0
 }
 
 /// A Gaussian belief on the camera pose in information form: rotation
@@ -452,8 +455,8 @@ pub fn solve(
         let moved = Vector3::new(d[3], d[4], d[5]).norm() + Vector3::new(d[0], d[1], d[2]).norm();
         reassociate = it < 3 && moved > 0.02;
         // The last step's normal equations stand for the solution's
-        // information and cost once the step is this small (0.1 mm, 0.006 deg).
-        if moved < 1e-4 {
+        // information and cost once the step is this small (0.5 mm, 0.03 deg).
+        if moved < 5e-4 {
             break;
         }
     }
@@ -619,6 +622,10 @@ pub struct Localizer {
     pub noise: ProcessNoise,
     /// Count of resets from landmarks (start, beams, recoveries).
     pub resets: u32,
+    /// How far the last accepted vision solve moved the camera from its
+    /// prediction (gyro + leg odometry), m and rad: the odometry's error over
+    /// one vision period, a health figure.
+    pub innovation: Option<(f64, f64)>,
 }
 
 impl Default for Localizer {
@@ -633,6 +640,7 @@ impl Default for Localizer {
             last_fix_time: None,
             noise: ProcessNoise::default(),
             resets: 0,
+            innovation: None,
         }
     }
 }
@@ -666,6 +674,18 @@ impl Localizer {
             rot: torso_rot * camera_in_torso.rot,
             pos: self.torso_pos + torso_rot * camera_in_torso.pos,
         };
+        // Whatever went wrong upstream, never carry a NaN forward.
+        if !self
+            .camera
+            .pos
+            .iter()
+            .chain(self.camera.rot.iter())
+            .all(|v| v.is_finite())
+        {
+            self.valid = false;
+            self.torso_pos = Vector3::zeros();
+            self.camera = Pose::IDENTITY;
+        }
         if !self.valid {
             return;
         }
@@ -747,7 +767,16 @@ impl Localizer {
                 }
             }
         }
-        let sol = best.filter(|s| s.rows > 0 && s.consistent(ACCEPT_COST))?;
+        let finite = |s: &Solution| {
+            s.pose.pos.iter().all(|v| v.is_finite()) && s.pose.rot.iter().all(|v| v.is_finite())
+        };
+        let sol = best.filter(|s| s.rows > 0 && finite(s) && s.consistent(ACCEPT_COST))?;
+        self.innovation = self.valid.then(|| {
+            (
+                (sol.pose.pos - self.camera.pos).norm(),
+                rotation_log(&(sol.pose.rot * self.camera.rot.transpose())).norm(),
+            )
+        });
         self.camera = sol.pose;
         // Cap the information so that the belief can follow motion.
         self.info = cap_info(&sol.info, 0.002, 0.1f64.to_radians());

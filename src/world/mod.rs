@@ -175,10 +175,7 @@ impl World {
             }
             if self.localizer.valid {
                 let camera = self.localizer.camera;
-                if let Some(b) = v
-                    .ball
-                    .filter(|b| b.distance.is_finite() && b.distance > 0.0)
-                {
+                if let Some(b) = v.ball.filter(localization::polar_ok) {
                     self.observe_ball(&camera, &b);
                 }
                 let now = self.time.unwrap_or(0.0);
@@ -259,5 +256,80 @@ impl World {
         self.localizer
             .valid
             .then(|| heading(&self.body.orientation.rotation()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::{parse, FootPressure, JointId, Polar, SeenLine, Vision};
+    use proptest::prelude::*;
+
+    fn polar() -> impl Strategy<Value = Polar> {
+        let num = prop_oneof![
+            -100.0..100.0f64,
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(0.0),
+            Just(1e300)
+        ];
+        (num.clone(), num.clone(), num).prop_map(|(d, a, e)| Polar {
+            distance: d,
+            azimuth: a,
+            elevation: e,
+        })
+    }
+
+    proptest! {
+        /// Any numbers the parser could hand over (NaN, inf, nonsense)
+        /// leave the world without a panic and without NaN outputs.
+        #[test]
+        fn garbage_never_panics_or_poisons(
+            marks in proptest::collection::vec(polar(), 0..12),
+            ball in proptest::option::of(polar()),
+            gyro in proptest::array::uniform3(-1e4..1e4f64),
+            acc in proptest::array::uniform3(-1e4..1e4f64),
+            angle in -10.0..10.0f64,
+            force in prop_oneof![-1e3..1e3f64, Just(f64::NAN)],
+            time in prop_oneof![0.0..1e4f64, Just(f64::NAN)],
+        ) {
+            let text = include_str!("../../tests/fixtures/scan_1_t0/server.sexp");
+            let mut w = World::new(WorldConfig::default());
+            for line in text.lines().take(30) {
+                if let Ok(p) = parse(line.as_bytes()) {
+                    w.update(&p);
+                }
+            }
+            let mut v = Vision { ball, ..Default::default() };
+            for (k, m) in marks.iter().enumerate() {
+                if k < 8 {
+                    v.landmarks[k] = Some(*m);
+                } else {
+                    v.lines.push(SeenLine { start: *m, end: marks[0] });
+                }
+            }
+            let mut p = Perception {
+                time: Some(time),
+                gyro: Some(Vector3::from(gyro)),
+                accelerometer: Some(Vector3::from(acc)),
+                vision: Some(v),
+                ..Default::default()
+            };
+            p.joints[JointId::HeadYaw] = Some(angle);
+            p.foot_pressure[0] = Some(FootPressure {
+                center: Vector3::zeros(),
+                force: Vector3::new(0.0, 0.0, force),
+            });
+            for _ in 0..3 {
+                w.update(&p);
+            }
+            if let Some(c) = w.camera_position() {
+                prop_assert!(c.iter().all(|v| v.is_finite()));
+            }
+            if let Some(b) = w.ball.position() {
+                prop_assert!(b.iter().all(|v| v.is_finite()), "{:?}", b);
+            }
+            prop_assert!(w.head_height.is_finite());
+        }
     }
 }

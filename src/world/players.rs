@@ -65,7 +65,7 @@ impl Players {
             let mut parts: SmallVec<[(BodyPart, Vector3<f64>); 5]> = SmallVec::new();
             for part in BodyPart::ALL {
                 if let Some(p) = sp.part(part) {
-                    if p.distance.is_finite() && p.azimuth.is_finite() && p.elevation.is_finite() {
+                    if super::localization::polar_ok(&p) {
                         parts.push((part, camera.transform(&p.to_camera_cartesian())));
                     }
                 }
