@@ -2,8 +2,9 @@
 //!
 //! For now: keep the last joint angles and the game state, beam to the
 //! player's kick-off position when beaming is allowed, and hold the
-//! standing pose through the joint controller. The world model, strategy and
-//! skills replace these pieces as they land.
+//! standing pose through the joint controller. The world model
+//! ([`crate::world::World`]) is updated every cycle and told of the own
+//! beams; strategy and skills replace the other pieces as they land.
 
 use std::path::Path;
 
@@ -12,6 +13,7 @@ use serde::Deserialize;
 use crate::protocol::{Action, Beam, Joints, Perception, RobotType, Side};
 use crate::skills::joint_control::{velocity_commands, JointControlGains};
 use crate::skills::stand::StandPose;
+use crate::world::{World, WorldConfig};
 
 /// Kick-off positions (own-team frame) by unum, from `formations/beam.toml`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -79,6 +81,8 @@ pub struct Brain {
     formation: BeamFormation,
     beamed_in_mode: bool,
     action: Action,
+    /// What the team knows, updated by every perception.
+    pub world: World,
 }
 
 impl Brain {
@@ -100,7 +104,17 @@ impl Brain {
             formation,
             beamed_in_mode: false,
             action: Action::default(),
+            world: World::new(WorldConfig {
+                robot_type: Some(robot_type),
+                unum: Some(unum),
+                ..WorldConfig::default()
+            }),
         }
+    }
+
+    /// Our team name, so that the world tells teammates from opponents.
+    pub fn set_team_name(&mut self, name: &str) {
+        self.world.game.team_name = Some(name.to_owned());
     }
 
     /// Our unum and side, once the server has told them.
@@ -113,6 +127,7 @@ impl Brain {
     }
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
+        self.world.update(p);
         for (j, a) in p.joints.iter() {
             if a.is_some() {
                 self.joint_angles[j] = *a;
@@ -156,6 +171,9 @@ impl Brain {
             let unum = self.unum.unwrap_or(self.requested_unum);
             self.action.beam = self.formation.position(unum);
             self.beamed_in_mode = true;
+            if let Some(b) = &self.action.beam {
+                self.world.beamed(b.x, b.y, b.rotation_deg);
+            }
         }
         self.action.encode(self.robot_type, out);
     }

@@ -42,6 +42,7 @@ pub struct PlayerStats {
 /// Runs a player until the server goes away. Returns the stats on a clean
 /// close by the server; every other end is an error.
 pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, ConnectionError> {
+    brain.set_team_name(&config.team);
     let mut conn = Connection::connect(&config.host, config.port).await?;
     info!(
         host = %config.host, port = config.port, team = %config.team,
