@@ -196,8 +196,9 @@ pub struct Solution {
     pub inliers: usize,
     /// Landmarks that miss their place by more than [`BAD_LANDMARK`] sigmas.
     pub bad_landmarks: usize,
-    /// Line segments matched to a model line.
+    /// Line segments matched to a model line, of `lines` in view.
     pub matched_lines: usize,
+    pub lines: usize,
 }
 
 impl Solution {
@@ -469,6 +470,7 @@ pub fn solve(
         inliers: nrm.inliers,
         bad_landmarks: nrm.bad_landmarks,
         matched_lines,
+        lines: obs.lines.len(),
     })
 }
 
@@ -626,6 +628,9 @@ pub struct Localizer {
     /// prediction (gyro + leg odometry), m and rad: the odometry's error over
     /// one vision period, a health figure.
     pub innovation: Option<(f64, f64)>,
+    /// Vision messages with something in view whose solve was rejected, in
+    /// a row.
+    pub rejects: u32,
 }
 
 impl Default for Localizer {
@@ -641,6 +646,7 @@ impl Default for Localizer {
             noise: ProcessNoise::default(),
             resets: 0,
             innovation: None,
+            rejects: 0,
         }
     }
 }
@@ -749,6 +755,9 @@ impl Localizer {
         if doubtful {
             tracing::trace!(
                 cost = best.map(|s| s.normalized_cost()),
+                bad = best.map(|s| s.bad_landmarks),
+                ?now,
+                rejects = self.rejects,
                 "tracked solve doubtful"
             );
             let mut ups: SmallVec<[Vector3<f64>; 4]> = SmallVec::new();
@@ -757,7 +766,10 @@ impl Localizer {
             if let Some(u) = ground_plane_up(obs) {
                 ups.push(u);
             }
-            if let Some(fresh) = fresh_solve(obs, &ups, self.valid) {
+            // A single landmark may restart a tracked pose only once tracking
+            // has failed twice in a row (a move nobody told us of).
+            let trust_tracking = self.valid && self.rejects < 2;
+            if let Some(fresh) = fresh_solve(obs, &ups, trust_tracking) {
                 if best.map_or(true, |b| fresh.normalized_cost() < b.normalized_cost()) {
                     if self.valid {
                         tracing::debug!(cost = fresh.normalized_cost(), "localization reset");
@@ -770,7 +782,14 @@ impl Localizer {
         let finite = |s: &Solution| {
             s.pose.pos.iter().all(|v| v.is_finite()) && s.pose.rot.iter().all(|v| v.is_finite())
         };
-        let sol = best.filter(|s| s.rows > 0 && finite(s) && s.consistent(ACCEPT_COST))?;
+        let Some(sol) = best.filter(|s| s.rows > 0 && finite(s) && s.consistent(ACCEPT_COST))
+        else {
+            if obs.marks() >= 2 {
+                self.rejects = self.rejects.saturating_add(1);
+            }
+            return None;
+        };
+        self.rejects = 0;
         self.innovation = self.valid.then(|| {
             (
                 (sol.pose.pos - self.camera.pos).norm(),
@@ -791,9 +810,14 @@ impl Localizer {
 }
 
 impl Solution {
-    /// No landmark far off, and the mean residual under `max_cost`.
+    /// No landmark far off, nearly every line on a model line (a wrong pose
+    /// can fit one landmark by turning, and drop the lines it cannot match),
+    /// and the mean residual under `max_cost`.
     pub fn consistent(&self, max_cost: f64) -> bool {
-        self.bad_landmarks == 0 && self.normalized_cost() < max_cost
+        let unmatched = self.lines - self.matched_lines;
+        self.bad_landmarks == 0
+            && unmatched <= (self.lines / 4).max(1)
+            && self.normalized_cost() < max_cost
     }
 }
 
@@ -881,6 +905,13 @@ fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Opti
                     (s.pose.pos - first.pose.pos).norm() > 0.5
                         && s.normalized_cost() < first.normalized_cost() * 3.0 + 1.0
                 });
+                tracing::trace!(
+                    cost = first.normalized_cost(),
+                    rival,
+                    n = sols.len(),
+                    lines = first.matched_lines,
+                    "one-landmark start"
+                );
                 if !rival && first.normalized_cost() < 2.0 {
                     consider(first);
                 }
