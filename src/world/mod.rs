@@ -34,7 +34,7 @@ use self::kinematics::Pose;
 use self::localization::{heading, Localizer, Observations};
 use self::players::Players;
 use self::robot_model::{Body as BodyId, RobotModel};
-use crate::protocol::{Perception, RobotType, Side};
+use crate::protocol::{JointId, Perception, RobotType, Side};
 
 /// Torso centre height right after a beam or init, m (protocol.md §3).
 pub const BEAM_TORSO_HEIGHT: f64 = 0.4;
@@ -72,6 +72,9 @@ pub struct World {
     pub fallen: bool,
     /// A beam the agent sent: (x, y, heading rad, messages until it shows).
     pending_beam: Option<(f64, f64, f64, u8)>,
+    /// Whether the robot type was given (else it is guessed: type 4 shows
+    /// toe joints, the others read as type 0).
+    type_known: bool,
 }
 
 impl World {
@@ -104,6 +107,7 @@ impl World {
             head_height,
             fallen: false,
             pending_beam: None,
+            type_known: config.robot_type.is_some(),
         }
     }
 
@@ -129,6 +133,13 @@ impl World {
             self.time = p.time;
         }
         self.game.update(p.game_state.as_ref(), &p.heard);
+        if !self.type_known && p.joints[JointId::LeftToePitch].is_some() {
+            if let Some(t4) = RobotType::new(4) {
+                tracing::info!("toe joints reported: robot type 4");
+                self.body = Body::new(RobotModel::new(t4));
+                self.type_known = true;
+            }
+        }
         self.body.update(p);
         self.predict_pose();
         if let Some((x, y, yaw, n)) = self.pending_beam {
@@ -262,7 +273,7 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::protocol::{parse, FootPressure, JointId, Polar, SeenLine, Vision};
+    use crate::protocol::{parse, FootPressure, Polar, SeenLine, Vision};
     use proptest::prelude::*;
 
     fn polar() -> impl Strategy<Value = Polar> {
@@ -278,6 +289,30 @@ mod tests {
             azimuth: a,
             elevation: e,
         })
+    }
+
+    #[test]
+    fn toe_joints_make_an_unknown_robot_type_4() {
+        let text = include_str!("../../tests/fixtures/scan_5_t4/server.sexp");
+        let mut w = World::new(WorldConfig::default());
+        assert_eq!(w.body.model.robot_type.id(), 0);
+        for line in text.lines().take(5) {
+            if let Ok(p) = parse(line.as_bytes()) {
+                w.update(&p);
+            }
+        }
+        assert_eq!(w.body.model.robot_type.id(), 4);
+        // A given type is kept.
+        let mut w = World::new(WorldConfig {
+            robot_type: RobotType::new(2),
+            ..WorldConfig::default()
+        });
+        for line in text.lines().take(5) {
+            if let Ok(p) = parse(line.as_bytes()) {
+                w.update(&p);
+            }
+        }
+        assert_eq!(w.body.model.robot_type.id(), 2);
     }
 
     proptest! {

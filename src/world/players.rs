@@ -159,6 +159,36 @@ mod tests {
     }
 
     #[test]
+    fn velocity_from_consecutive_sightings() {
+        let cam = Pose::new(nalgebra::Matrix3::identity(), Vector3::new(0.0, 0.0, 0.5));
+        let mut ps = Players::default();
+        for k in 0..20 {
+            let t = k as f64 * 0.06;
+            // An opponent walking away at 0.5 m/s along x, head at 0.5 m.
+            let x: f64 = 3.0 + 0.5 * t;
+            let seen = player(
+                "Them",
+                7,
+                &[(
+                    BodyPart::Head,
+                    Polar {
+                        distance: x,
+                        azimuth: 0.0,
+                        elevation: 0.0,
+                    },
+                )],
+            );
+            ps.observe(&[seen], &cam, Some("Us"), Some(3), t);
+        }
+        let o = ps.opponents().next().unwrap();
+        assert!((o.vel.x - 0.5).abs() < 0.02, "{:?}", o.vel);
+        assert!(o.vel.y.abs() < 1e-9);
+        // Unseen for longer than FORGET_AFTER: dropped.
+        ps.observe(&[], &cam, Some("Us"), Some(3), 10.0);
+        assert_eq!(ps.list.len(), 0);
+    }
+
+    #[test]
     fn own_limbs_teammates_and_opponents() {
         let cam = Pose::new(nalgebra::Matrix3::identity(), Vector3::new(0.0, 0.0, 0.5));
         let own = player(
