@@ -172,7 +172,7 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
             torso: world.torso_position().map(v3),
             yaw_deg: world.torso_heading().map(|h| round(h.to_degrees(), 3)),
             fallen: world.fallen,
-            fall_state: world.body.fall_state,
+            fall_state: world.fall_state(),
             head_height: round(world.head_height, 4),
             ball: world.ball.position().map(v3),
             ball_vel: world

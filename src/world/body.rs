@@ -233,19 +233,23 @@ impl Body {
         } else {
             self.head_height < FALLEN_HEAD_HEIGHT - margin
         };
-        self.fall_state = if !self.fallen {
-            FallState::Upright
+        self.fall_state = self.fall_direction(self.fallen);
+    }
+
+    /// `Upright` unless `fallen`; else which way the torso lies: its forward
+    /// axis pointing down is on the belly, up on the back, level on a side.
+    pub fn fall_direction(&self, fallen: bool) -> FallState {
+        if !fallen {
+            return FallState::Upright;
+        }
+        let fwd_z = self.orientation.q.transform_vector(&Vector3::x()).z;
+        if fwd_z < -0.5 {
+            FallState::FallenFront
+        } else if fwd_z > 0.5 {
+            FallState::FallenBack
         } else {
-            // Torso forward axis in the world: pointing down = on the belly.
-            let fwd_z = self.orientation.q.transform_vector(&Vector3::x()).z;
-            if fwd_z < -0.5 {
-                FallState::FallenFront
-            } else if fwd_z > 0.5 {
-                FallState::FallenBack
-            } else {
-                FallState::FallenSide
-            }
-        };
+            FallState::FallenSide
+        }
     }
 
     /// The camera pose in the torso frame.

@@ -245,6 +245,11 @@ impl World {
         );
     }
 
+    /// Upright, or which way the robot lies, agreeing with [`World::fallen`].
+    pub fn fall_state(&self) -> self::body::FallState {
+        self.body.fall_direction(self.fallen)
+    }
+
     /// The camera's position in the team frame, when known.
     pub fn camera_position(&self) -> Option<Vector3<f64>> {
         self.localizer.valid.then_some(self.localizer.camera.pos)
