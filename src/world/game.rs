@@ -100,16 +100,33 @@ impl PlayMode {
     }
 }
 
+/// A short string kept inline (team names are at most 15 characters and
+/// `say` messages at most 20, protocol.md §7), so hearing allocates nothing
+/// in the usual case; longer text spills to the heap.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ShortText(SmallVec<[u8; 24]>);
+
+impl ShortText {
+    pub fn new(s: &str) -> ShortText {
+        ShortText(SmallVec::from_slice(s.as_bytes()))
+    }
+
+    pub fn as_str(&self) -> &str {
+        // Built from a &str only, so always UTF-8.
+        std::str::from_utf8(&self.0).unwrap_or("")
+    }
+}
+
 /// A heard message, owned (the perception's strings borrow the message).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeardMessage {
-    pub team: String,
+    pub team: ShortText,
     /// Game time of the message, s.
     pub time: f64,
     /// `None` when this agent said it; else the bearing to the speaker in
     /// the team frame, radians.
     pub direction: Option<f64>,
-    pub message: String,
+    pub message: ShortText,
     /// Whether the speaker is on our team (when our name is known).
     pub ours: Option<bool>,
 }
@@ -152,13 +169,13 @@ impl Game {
                 self.team_name = Some(h.team.to_string());
             }
             self.heard.push(HeardMessage {
-                team: h.team.to_string(),
+                team: ShortText::new(h.team),
                 time: h.time,
                 direction: match h.from {
                     HeardFrom::Myself => None,
                     HeardFrom::Direction(d) => Some(d),
                 },
-                message: h.message.to_string(),
+                message: ShortText::new(h.message),
                 ours: self.team_name.as_deref().map(|t| t == h.team),
             });
         }
@@ -241,5 +258,7 @@ mod tests {
         assert_eq!(g.team_name.as_deref(), Some("Away"));
         assert_eq!(g.heard[0].direction, None);
         assert_eq!(g.heard[0].ours, Some(true));
+        assert_eq!(g.heard[0].message.as_str(), "hi");
+        assert_eq!(g.heard[0].team.as_str(), "Away");
     }
 }

@@ -191,9 +191,8 @@ impl World {
                 }
                 let now = self.time.unwrap_or(0.0);
                 let unum = self.game.unum;
-                let team = self.game.team_name.clone();
-                self.players
-                    .observe(&v.players, &camera, team.as_deref(), unum, now);
+                let team = self.game.team_name.as_deref();
+                self.players.observe(&v.players, &camera, team, unum, now);
             }
         }
         self.head_height = vision_height.unwrap_or(self.body.head_height);
