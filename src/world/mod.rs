@@ -320,6 +320,10 @@ mod tests {
     }
 
     proptest! {
+        // Each case replays 30 messages first: 64 cases keep debug test
+        // runs short.
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
         /// Any numbers the parser could hand over (NaN, inf, nonsense)
         /// leave the world without a panic and without NaN outputs.
         #[test]
