@@ -18,7 +18,6 @@ use crate::world::{World, WorldConfig};
 /// One player's state and decisions.
 pub struct Brain {
     robot_type: RobotType,
-    requested_unum: u8,
     unum: Option<u8>,
     side: Option<Side>,
     play_mode: String,
@@ -51,7 +50,6 @@ impl Brain {
         );
         Brain {
             robot_type,
-            requested_unum: unum,
             unum: None,
             side: None,
             play_mode: String::new(),
@@ -77,13 +75,13 @@ impl Brain {
     /// Names our team, so that the world model tells teammates from
     /// opponents (and recognises the agent's own limbs in view).
     pub fn with_team(mut self, team: &str) -> Brain {
-        self.world = World::new(WorldConfig {
-            robot_type: Some(self.robot_type),
-            team_name: Some(team.to_owned()),
-            unum: Some(self.requested_unum),
-            side: None,
-        });
+        self.set_team_name(team);
         self
+    }
+
+    /// Our team name, so that the world tells teammates from opponents.
+    pub fn set_team_name(&mut self, name: &str) {
+        self.world.game.team_name = Some(name.to_owned());
     }
 
     /// What the player knows.
