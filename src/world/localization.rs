@@ -766,10 +766,14 @@ impl Localizer {
             if let Some(u) = ground_plane_up(obs) {
                 ups.push(u);
             }
-            // A single landmark may restart a tracked pose only once tracking
-            // has failed twice in a row (a move nobody told us of).
-            let trust_tracking = self.valid && self.rejects < 2;
-            if let Some(fresh) = fresh_solve(obs, &ups, trust_tracking) {
+            if let Some(u) = landmarks_up(obs) {
+                ups.push(u);
+            }
+            // A single landmark with three lines in view may start the pose,
+            // and restart a tracked one once tracking has failed twice in a
+            // row (a move nobody told us of).
+            let single = (!self.valid || self.rejects >= 2).then_some(3);
+            if let Some(fresh) = fresh_solve(obs, &ups, single) {
                 if best.map_or(true, |b| fresh.normalized_cost() < b.normalized_cost()) {
                     if self.valid {
                         tracing::debug!(cost = fresh.normalized_cost(), "localization reset");
@@ -863,11 +867,45 @@ pub fn ground_plane_up(obs: &Observations) -> Option<Vector3<f64>> {
     Some(n.normalize())
 }
 
+/// The world's up direction in the camera frame from three or more
+/// landmarks alone: the rotation of the least-squares rigid fit (Kabsch) of
+/// the seen points onto the known ones. Coarse (the points are far and span
+/// only 0.8 m in height), but independent of the IMU and of the lines.
+pub fn landmarks_up(obs: &Observations) -> Option<Vector3<f64>> {
+    if obs.landmarks.len() < 3 {
+        return None;
+    }
+    let n = obs.landmarks.len() as f64;
+    let cc: Vector3<f64> = obs
+        .landmarks
+        .iter()
+        .map(|l| l.point.cam)
+        .sum::<Vector3<f64>>()
+        / n;
+    let cw: Vector3<f64> = obs.landmarks.iter().map(|l| l.world).sum::<Vector3<f64>>() / n;
+    let mut h = Matrix3::zeros();
+    for l in &obs.landmarks {
+        h += (l.point.cam - cc) * (l.world - cw).transpose();
+    }
+    let svd = h.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let v = v_t.transpose();
+    let d = (v * u.transpose()).determinant().signum();
+    let r = v * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * u.transpose();
+    let up = r.transpose() * Vector3::z();
+    up.iter().all(|x| x.is_finite()).then_some(up)
+}
+
 /// A solve that trusts neither the tracked heading nor position: for each
 /// guess of the up direction (camera frame), heading and position from two
-/// or more landmarks (or, with `allow_single` false only then, one landmark
-/// and lines), refined by the full solve; the most consistent one wins.
-fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Option<Solution> {
+/// or more landmarks (or, when `single` gives the lines it needs, one
+/// landmark and that many lines), refined by the full solve; the most
+/// consistent one wins.
+fn fresh_solve(
+    obs: &Observations,
+    ups: &[Vector3<f64>],
+    single: Option<usize>,
+) -> Option<Solution> {
     let tilt = prior_info(0.15, f64::INFINITY, Vector3::repeat(f64::INFINITY));
     let run = |init: Pose| {
         let prior = PosePrior {
@@ -891,11 +929,13 @@ fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Opti
             if let Some(s) = init_from_landmarks(obs, &rot_guess).and_then(run) {
                 consider(s);
             }
-        } else if obs.landmarks.len() == 1 && obs.lines.len() >= 3 && !tracking {
+        } else if let Some(min_lines) =
+            single.filter(|&m| obs.landmarks.len() == 1 && obs.lines.len() >= m)
+        {
             let mut sols: SmallVec<[Solution; 4]> = init_from_one_landmark(obs, &rot_guess)
                 .into_iter()
                 .filter_map(run)
-                .filter(|s| s.matched_lines >= 3)
+                .filter(|s| s.matched_lines >= min_lines)
                 .collect();
             sols.sort_by(|a, b| a.normalized_cost().total_cmp(&b.normalized_cost()));
             // Only an unambiguous winner: a runner-up elsewhere that fits
@@ -1058,6 +1098,17 @@ mod tests {
             "{:?}",
             best.pose.pos
         );
+    }
+
+    #[test]
+    fn landmarks_alone_give_the_up_direction() {
+        let truth = test_pose();
+        let obs = observations(&truth, Side::Left);
+        let up = landmarks_up(&obs).unwrap();
+        let expect = truth.rot.transpose() * Vector3::z();
+        assert!((up - expect).norm() < 1e-6, "{up:?} {expect:?}");
+        let plane = ground_plane_up(&obs).unwrap();
+        assert!((plane - expect).norm() < 1e-6, "{plane:?}");
     }
 
     #[test]
