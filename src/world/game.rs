@@ -131,11 +131,23 @@ pub struct HeardMessage {
     pub ours: Option<bool>,
 }
 
+trait NoneOrZero {
+    fn is_none_or_zero(&self) -> bool;
+}
+
+impl NoneOrZero for Option<f64> {
+    fn is_none_or_zero(&self) -> bool {
+        self.map_or(true, |t| t == 0.0)
+    }
+}
+
 /// The game as the team sees it.
 #[derive(Debug, Clone, Default)]
 pub struct Game {
     /// Known from the first GS after init (or configuration).
     pub side: Option<Side>,
+    /// Whether a GS has named our side or unum: the agent is in the game.
+    pub joined: bool,
     pub unum: Option<u8>,
     pub team_name: Option<String>,
     /// The server's absolute play-mode name.
@@ -150,6 +162,7 @@ pub struct Game {
 impl Game {
     pub fn update(&mut self, gs: Option<&GameStateInfo>, heard: &[Heard]) {
         if let Some(gs) = gs {
+            self.joined |= gs.side.is_some() || gs.unum.is_some();
             self.side = gs.side.or(self.side);
             self.unum = gs.unum.or(self.unum);
             if let Some(pm) = gs.play_mode {
@@ -184,6 +197,21 @@ impl Game {
     /// The side, left until the server says otherwise.
     pub fn side_or_left(&self) -> Side {
         self.side.unwrap_or(Side::Left)
+    }
+
+    /// The frame the server's vision and training truth use now: before
+    /// the init has taken (game not started, no GS with our side or unum
+    /// yet) the agent belongs to no team and sees the global (left) frame,
+    /// whatever side it is configured for.
+    pub fn frame_side(&self) -> Side {
+        let before_init = !self.joined
+            && self.game_time.is_none_or_zero()
+            && matches!(self.server_play_mode.as_str(), "" | "BeforeKickOff");
+        if before_init {
+            Side::Left
+        } else {
+            self.side_or_left()
+        }
     }
 
     pub fn play_mode(&self) -> Option<PlayMode> {
@@ -234,6 +262,40 @@ mod tests {
             PlayMode::from_server("bogus_left", Side::Right),
             PlayMode::Unknown
         );
+    }
+
+    #[test]
+    fn global_frame_until_the_init_takes() {
+        let mut g = Game {
+            side: Some(Side::Right),
+            ..Game::default()
+        };
+        let before = GameStateInfo {
+            game_time: Some(0.0),
+            play_mode: Some("BeforeKickOff"),
+            ..Default::default()
+        };
+        g.update(Some(&before), &[]);
+        assert_eq!(g.frame_side(), Side::Left);
+        let joined = GameStateInfo {
+            unum: Some(1),
+            side: Some(Side::Right),
+            ..before
+        };
+        g.update(Some(&joined), &[]);
+        assert_eq!(g.frame_side(), Side::Right);
+        // Mid-game (a tapped recording), the configured side holds.
+        let mut tap = Game {
+            side: Some(Side::Right),
+            ..Game::default()
+        };
+        let play = GameStateInfo {
+            game_time: Some(250.0),
+            play_mode: Some("PlayOn"),
+            ..Default::default()
+        };
+        tap.update(Some(&play), &[]);
+        assert_eq!(tap.frame_side(), Side::Right);
     }
 
     #[test]

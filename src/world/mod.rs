@@ -72,6 +72,8 @@ pub struct World {
     pub fallen: bool,
     /// A beam the agent sent: (x, y, heading rad, messages until it shows).
     pending_beam: Option<(f64, f64, f64, u8)>,
+    /// The team frame the estimates are in (see [`Game::frame_side`]).
+    frame: Side,
     /// Whether the robot type was given (else it is guessed: type 4 shows
     /// toe joints, the others read as type 0).
     type_known: bool,
@@ -107,6 +109,7 @@ impl World {
             head_height,
             fallen: false,
             pending_beam: None,
+            frame: Side::Left,
             type_known: config.robot_type.is_some(),
         }
     }
@@ -162,7 +165,10 @@ impl World {
         self.had_vision = p.vision.is_some();
         let mut vision_height = None;
         if let Some(v) = &p.vision {
-            let side = self.game.side_or_left();
+            let side = self.game.frame_side();
+            if side != self.frame {
+                self.change_frame(side);
+            }
             let obs = Observations::from_vision(v, side);
             self.marks = obs.marks();
             let cam_t = *self.body.camera_in_torso();
@@ -202,6 +208,22 @@ impl World {
         } else {
             self.head_height < FALLEN_HEAD_HEIGHT - margin
         };
+    }
+
+    /// The server's frame turned by 180 degrees (the agent joined the right
+    /// team): turn the pose estimates with it, forget ball and players.
+    fn change_frame(&mut self, side: Side) {
+        self.frame = side;
+        let half = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI);
+        let q = half * self.body.orientation.q;
+        self.body.correct_orientation(&q, 1.0);
+        let r = *half.to_rotation_matrix().matrix();
+        let loc = &mut self.localizer;
+        loc.camera = Pose::new(r * loc.camera.rot, r * loc.camera.pos);
+        loc.torso_pos = r * loc.torso_pos;
+        self.last_torso_rot = self.body.orientation.rotation();
+        self.ball = Ball::default();
+        self.players = Players::default();
     }
 
     /// Leg odometry and IMU: carries the torso pose one cycle.
