@@ -4,14 +4,17 @@
 //! in the torso frame ([`engine`]), all tunables in `params/walk.toml`
 //! ([`parameters`]). Leg inverse kinematics turns the foot poses into joint
 //! angles; the engine itself knows nothing of joints or sockets.
+//! [`walk_to`] turns a target pose into walk commands.
 
 pub mod engine;
 pub mod footsteps;
 pub mod parameters;
 pub mod preview;
 pub mod skill;
+pub mod walk_to;
 
 pub use engine::{WalkEngine, WalkMode, WalkOutput, WalkRequest};
 pub use footsteps::{Foot, WalkCommand};
 pub use parameters::{WalkParameterSet, WalkParameters};
 pub use skill::{WalkSkill, WalkTargets};
+pub use walk_to::{Obstacle, Pose2, WalkTo, WalkToParams};
