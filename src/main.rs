@@ -11,7 +11,8 @@ use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
 use nao3d::skills::joint_control::JointControlGains;
 use nao3d::skills::stand::StandPose;
-use nao3d::skills::walk::{WalkCommand, WalkParameterSet};
+use nao3d::skills::walk::{WalkCommand, WalkParameterSet, WalkToParams};
+use nao3d::strategy::behaviour::BehaviourParams;
 use nao3d::strategy::formation::BeamFormation;
 use nao3d::strategy::Order;
 
@@ -53,7 +54,8 @@ enum Command {
         /// m/s, deg/s.
         #[arg(long, value_name = "FWD,LEFT,TURN", value_parser = parse_walk_command)]
         scripted_walk: Option<WalkCommand>,
-        /// Folder with the data files (params/, formations/, motions/).
+        /// Folder with the data files (params/, formations/, motions/,
+        /// setplays/).
         #[arg(long, default_value = ".")]
         data: PathBuf,
     },
@@ -96,6 +98,45 @@ fn init_logging() {
         .init();
 }
 
+/// A player's brain with every data file of `data` (params/, formations/,
+/// setplays/); the first bad file stops start-up with its `file:line:`
+/// message.
+fn load_brain(
+    robot_type: RobotType,
+    unum: u8,
+    team: &str,
+    data: &std::path::Path,
+) -> Result<Brain, String> {
+    let s = |e: &dyn std::fmt::Display| e.to_string();
+    let stand = StandPose::load(&data.join("params/stand.toml")).map_err(|e| s(&e))?;
+    let formation = BeamFormation::load(&data.join("formations/beam.toml")).map_err(|e| s(&e))?;
+    let walk = WalkParameterSet::load(&data.join("params/walk.toml")).map_err(|e| s(&e))?;
+    let gains =
+        JointControlGains::load(&data.join("params/joint_control.toml")).map_err(|e| s(&e))?;
+    let walk_to = WalkToParams::load(&data.join("params/walk_to.toml")).map_err(|e| s(&e))?;
+    let behaviour =
+        BehaviourParams::load(&data.join("params/behaviour.toml")).map_err(|e| s(&e))?;
+    // By name order the high-level kick-off comes first and wins the
+    // triggers it shares with the mixed-level one.
+    let setplays_dir = data.join("setplays");
+    let setplays = nao3d::setplay::load_setplays(&setplays_dir).map_err(|e| s(&e))?;
+    tracing::info!(
+        dir = %setplays_dir.display(),
+        setplays = ?setplays
+            .iter()
+            .map(|b| (b.setplay.name.as_str(), b.options.as_slice()))
+            .collect::<Vec<_>>(),
+        "setplays loaded"
+    );
+    Ok(Brain::new(robot_type, unum, stand, formation)
+        .with_team(team)
+        .with_walk_parameters(&walk)
+        .with_joint_control(gains)
+        .with_walk_to(walk_to)
+        .with_behaviour(behaviour)
+        .with_setplays(setplays))
+}
+
 fn valid_team_name(name: &str) -> bool {
     !name.is_empty()
         && name.len() <= 15
@@ -125,38 +166,13 @@ fn main() -> ExitCode {
             let Some(robot_type) = RobotType::new(robot_type) else {
                 return ExitCode::from(2);
             };
-            let stand = match StandPose::load(&data.join("params/stand.toml")) {
-                Ok(s) => s,
+            let mut brain = match load_brain(robot_type, unum, &team, &data) {
+                Ok(b) => b,
                 Err(e) => {
                     error!("{e}");
                     return ExitCode::from(2);
                 }
             };
-            let formation = match BeamFormation::load(&data.join("formations/beam.toml")) {
-                Ok(f) => f,
-                Err(e) => {
-                    error!("{e}");
-                    return ExitCode::from(2);
-                }
-            };
-            let walk = match WalkParameterSet::load(&data.join("params/walk.toml")) {
-                Ok(w) => w,
-                Err(e) => {
-                    error!("{e}");
-                    return ExitCode::from(2);
-                }
-            };
-            let gains = match JointControlGains::load(&data.join("params/joint_control.toml")) {
-                Ok(g) => g,
-                Err(e) => {
-                    error!("{e}");
-                    return ExitCode::from(2);
-                }
-            };
-            let mut brain = Brain::new(robot_type, unum, stand, formation)
-                .with_team(&team)
-                .with_walk_parameters(&walk)
-                .with_joint_control(gains);
             if let Some(c) = scripted_walk {
                 brain.set_order(Order::Walk(c));
             }

@@ -8,12 +8,21 @@
 use nalgebra::Vector3;
 
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
-use crate::skills::joint_control::{JointControlGains, JointController};
+use crate::setplay::bind::BoundSetplay;
+use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
+use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
+use crate::skills::pose::LegPoseParams;
 use crate::skills::stand::StandPose;
-use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
+use crate::skills::walk::{
+    Obstacle, WalkParameterSet, WalkRequest, WalkSkill, WalkTo, WalkToParams,
+};
+use crate::strategy::behaviour::BehaviourParams;
 use crate::strategy::formation::BeamFormation;
-use crate::strategy::{Decision, Order, Strategy};
+use crate::strategy::{own_pose, Decision, Order, Strategy};
 use crate::world::{World, WorldConfig};
+
+/// Players farther than this are no obstacles to the walk-to path, m.
+const OBSTACLE_RANGE: f64 = 4.0;
 
 /// One player's state and decisions.
 pub struct Brain {
@@ -27,6 +36,13 @@ pub struct Brain {
     stand: StandPose,
     controller: JointController,
     walk: WalkSkill,
+    walk_to: WalkTo,
+    /// The move into the blocking crouch for this type (from
+    /// `params/crouch.toml`, solved once at start; `None` if the IK could
+    /// not reach it: the robot then stands instead).
+    crouch_motion: Option<Motion>,
+    /// Playing the crouch (started when an `Order::Crouch` begins).
+    crouch: Option<KeyframePlayer>,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -58,6 +74,9 @@ impl Brain {
             stand,
             controller: JointController::new(robot_type, JointControlGains::builtin()),
             walk,
+            walk_to: WalkTo::new(WalkToParams::builtin()),
+            crouch_motion: crouch_motion(robot_type),
+            crouch: None,
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -97,6 +116,29 @@ impl Brain {
             &self.stand,
         );
         self
+    }
+
+    /// Runs these setplays (`setplay::load_setplays`) as this unum.
+    pub fn with_setplays(mut self, book: Vec<BoundSetplay>) -> Brain {
+        self.strategy = self.strategy.with_setplays(book, self.requested_unum);
+        self
+    }
+
+    /// Uses these walk-to controller parameters (`params/walk_to.toml`).
+    pub fn with_walk_to(mut self, params: WalkToParams) -> Brain {
+        self.walk_to = WalkTo::new(params);
+        self
+    }
+
+    /// Uses these ball-behaviour parameters (`params/behaviour.toml`).
+    pub fn with_behaviour(mut self, params: BehaviourParams) -> Brain {
+        self.strategy = self.strategy.with_behaviour(params);
+        self
+    }
+
+    /// The strategy (its setplay status, for logs and tests).
+    pub fn strategy(&self) -> &Strategy {
+        &self.strategy
     }
 
     /// Uses these joint-controller gains.
@@ -165,20 +207,99 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
-        let request = match order {
-            Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
-            _ => WalkRequest::Stand,
-        };
+        let (request, crouch) = self.dispatch(order);
         let walk = self.walk.step(request, self.gyro);
-        self.action.joint_speeds = self
-            .controller
-            .step(&self.joint_angles, &walk.targets, None);
+        self.action.joint_speeds = match crouch {
+            Some(c) => self
+                .controller
+                .step(&self.joint_angles, &c.targets, Some(&c.speeds)),
+            None => self
+                .controller
+                .step(&self.joint_angles, &walk.targets, None),
+        };
         self.action.beam = beam;
         if let Some(b) = beam {
             self.world.beamed(b.x, b.y, b.rotation_deg);
         }
         self.action.say = say;
         self.action.encode(self.robot_type, out);
+    }
+}
+
+/// The crouch for `robot_type`, solved once.
+fn crouch_motion(robot_type: RobotType) -> Option<Motion> {
+    let params = LegPoseParams::builtin_crouch()
+        .map_err(|e| tracing::warn!("crouch pose: {e}"))
+        .ok()?;
+    params
+        .motion("crouch", robot_type)
+        .map_err(|e| tracing::warn!("crouch pose for type {}: {e}", robot_type.id()))
+        .ok()
+}
+
+impl Brain {
+    /// The order dispatch, in one place: the order as this cycle's walk
+    /// request, plus the crouch's joint targets when crouching (which then
+    /// replace the walk's; the walk is held in Stand meanwhile, so it
+    /// starts from a stand when the crouch ends). Walking of any kind only
+    /// outside the beam modes; `WalkTo` runs the walk-to controller from
+    /// the world's torso pose (and stands while that is unknown).
+    fn dispatch(&mut self, order: Order) -> (WalkRequest, Option<PlayerStep>) {
+        if order != Order::Crouch {
+            self.crouch = None;
+        }
+        let walking = !self.beam_allowed();
+        let request = match order {
+            Order::Walk(c) if walking => WalkRequest::Walk(c),
+            Order::WalkTo { target, avoid_ball } if walking => match own_pose(&self.world) {
+                Some(me) => {
+                    let p = *self.walk_to.params();
+                    let mut obstacles: smallvec::SmallVec<[Obstacle; 24]> = self
+                        .world
+                        .players
+                        .list
+                        .iter()
+                        .map(|o| nalgebra::Point2::new(o.pos.x, o.pos.y))
+                        .filter(|o| (o - me.position()).norm() < OBSTACLE_RANGE)
+                        .map(|pos| Obstacle {
+                            pos,
+                            clearance: p.player_clearance,
+                        })
+                        .collect();
+                    if let Some(ball) = avoid_ball {
+                        obstacles.push(Obstacle {
+                            pos: ball,
+                            clearance: p.ball_clearance,
+                        });
+                    }
+                    let c = self.walk_to.command(me, target, &obstacles);
+                    if c.is_zero() {
+                        WalkRequest::Stand
+                    } else {
+                        WalkRequest::Walk(c)
+                    }
+                }
+                None => WalkRequest::Stand,
+            },
+            _ => WalkRequest::Stand,
+        };
+        let crouch = match (order, &self.crouch_motion) {
+            (Order::Crouch, Some(motion)) => {
+                let robot_type = self.robot_type;
+                let player = self
+                    .crouch
+                    .get_or_insert_with(|| KeyframePlayer::start(motion, robot_type, false));
+                let up = self.world.body.orientation.rotation().column(2).z;
+                let body = BodyState {
+                    angles: self.joint_angles,
+                    torso_tilt: up.clamp(-1.0, 1.0).acos(),
+                    angular_speed: self.gyro.map_or(0.0, |g| g.norm()),
+                };
+                Some(player.step(CYCLE, &body))
+            }
+            _ => None,
+        };
+        (request, crouch)
     }
 }
 
@@ -273,5 +394,94 @@ mod tests {
             b.walk.engine().mode(),
             crate::skills::walk::WalkMode::Walking
         );
+    }
+
+    fn all_leg_angles() -> &'static str {
+        "(HJ (n llj1) (ax 0.00))(HJ (n llj2) (ax 0.00))(HJ (n llj3) (ax 0.00))(HJ (n llj4) (ax 0.00))(HJ (n llj5) (ax 0.00))(HJ (n llj6) (ax 0.00))(HJ (n rlj1) (ax 0.00))(HJ (n rlj2) (ax 0.00))(HJ (n rlj3) (ax 0.00))(HJ (n rlj4) (ax 0.00))(HJ (n rlj5) (ax 0.00))(HJ (n rlj6) (ax 0.00))(HJ (n laj1) (ax 0.00))(HJ (n laj2) (ax 0.00))(HJ (n raj1) (ax 0.00))(HJ (n raj2) (ax 0.00))"
+    }
+
+    /// `Order::Crouch` plays the crouch of `params/crouch.toml` for the
+    /// type: after its transition the targets are the crouch's, the walk
+    /// stands meanwhile, and any other order leaves it.
+    #[test]
+    fn crouch_order_yields_the_crouch_targets() {
+        for t in [0u8, 3, 4] {
+            let robot_type = RobotType::new(t).unwrap();
+            let mut b = Brain::new(
+                robot_type,
+                5,
+                StandPose::builtin(),
+                BeamFormation::builtin(),
+            );
+            let want = LegPoseParams::builtin_crouch()
+                .unwrap()
+                .targets(robot_type)
+                .unwrap();
+            b.perceive(
+                &parse(
+                    format!(
+                        "(GS (unum 5) (team left) (t 0.00) (pm PlayOn)){}",
+                        all_leg_angles()
+                    )
+                    .as_bytes(),
+                )
+                .unwrap(),
+            );
+            b.set_order(Order::Crouch);
+            let mut out = String::new();
+            // the transition is under a second
+            let mut last = None;
+            for _ in 0..60 {
+                out.clear();
+                b.act(&mut out);
+                let (request, crouch) = b.dispatch(Order::Crouch);
+                assert_eq!(request, WalkRequest::Stand);
+                last = crouch;
+            }
+            let step = last.expect("crouch targets");
+            for j in [
+                crate::protocol::JointId::LeftKneePitch,
+                crate::protocol::JointId::RightHipPitch,
+                crate::protocol::JointId::LeftShoulderRoll,
+            ] {
+                let (got, want) = (step.targets[j].unwrap(), want[j].unwrap());
+                assert!((got - want).abs() < 1e-9, "type {t} {j:?}: {got} vs {want}");
+            }
+            assert_eq!(
+                b.walk.engine().mode(),
+                crate::skills::walk::WalkMode::Standing
+            );
+            // the knee is driven toward the deep crouch, not the stand
+            assert!(out.contains("(lle4 -"), "{out}");
+            let (_, crouch) = b.dispatch(Order::Stand);
+            assert!(crouch.is_none() && b.crouch.is_none());
+        }
+    }
+
+    #[test]
+    fn walk_to_stands_until_localized_and_in_beam_modes() {
+        let mut b = brain();
+        let order = Order::WalkTo {
+            target: crate::skills::walk::Pose2::new(-1.0, 0.0, 0.0),
+            avoid_ball: None,
+        };
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 0.00) (pm PlayOn))").unwrap());
+        // not localized yet
+        assert_eq!(b.dispatch(order).0, WalkRequest::Stand);
+        b.world.beamed(-3.0, 0.0, 0.0);
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        b.world.beamed(-3.0, 0.0, 0.0);
+        for _ in 0..3 {
+            b.perceive(&parse(b"(GS (t 0.00) (pm BeforeKickOff))").unwrap());
+        }
+        // beam mode: no walking
+        assert_eq!(b.dispatch(order).0, WalkRequest::Stand);
+        b.perceive(&parse(b"(GS (t 0.00) (pm PlayOn))").unwrap());
+        // localized from the beam: 2 m ahead, walks forward
+        assert!(own_pose(&b.world).is_some());
+        match b.dispatch(order).0 {
+            WalkRequest::Walk(c) => assert!(c.forward > 0.0, "{c:?}"),
+            r => panic!("{r:?}"),
+        }
     }
 }

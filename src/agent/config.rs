@@ -50,6 +50,36 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(
     })
 }
 
+/// A data file's struct with checks beyond its types (ranges, orderings).
+pub trait Validate {
+    /// `Err(what is wrong)` naming the field.
+    fn validate(&self) -> Result<(), String>;
+}
+
+/// Reads a TOML file into `T` and checks it.
+pub fn load_checked<T: serde::de::DeserializeOwned + Validate>(
+    path: &Path,
+) -> Result<T, ConfigError> {
+    checked(path, load_toml(path)?)
+}
+
+/// Parses TOML text that came from `path` into `T` and checks it.
+pub fn parse_checked<T: serde::de::DeserializeOwned + Validate>(
+    path: &Path,
+    text: &str,
+) -> Result<T, ConfigError> {
+    checked(path, parse_toml(path, text)?)
+}
+
+fn checked<T: Validate>(path: &Path, value: T) -> Result<T, ConfigError> {
+    value.validate().map_err(|message| ConfigError::Invalid {
+        path: path.to_owned(),
+        line: 1,
+        message,
+    })?;
+    Ok(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,14 +4,29 @@
 //! [`Strategy::decide`] runs once a cycle after the world update and
 //! returns a [`Decision`]: the order for the skills, a beam where the play
 //! mode allows it, and a message to say.
+//!
+//! One concept a file: [`formation`] (kick-off places), [`setplay_adapter`]
+//! (the setplay executor fed from the world), [`setplay_orders`] (its
+//! orders as ours), [`behaviour`] (ball behaviours until kicks exist).
 
+pub mod behaviour;
 pub mod formation;
+pub mod setplay_adapter;
+pub mod setplay_orders;
+
+use nalgebra::Point2;
 
 use crate::protocol::{Beam, SayMessage};
-use crate::skills::walk::WalkCommand;
-use crate::world::World;
+use crate::setplay::bind::BoundSetplay;
+use crate::setplay::view::PlayMode as SetplayMode;
+use crate::skills::walk::{Pose2, WalkCommand};
+use crate::world::game::PlayMode;
+use crate::world::{field, World};
 
+use self::behaviour::BehaviourParams;
 use self::formation::BeamFormation;
+use self::setplay_adapter::SetplayAdapter;
+use self::setplay_orders::OrderContext;
 
 /// What the skills are told to do.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,6 +35,15 @@ pub enum Order {
     Stand,
     /// Walk with this command, robot frame.
     Walk(WalkCommand),
+    /// Walk to this pose (team frame) with the walk-to controller, around
+    /// the players near the way, and around the ball at `avoid_ball` when
+    /// given (a kick approach must not push the ball on the way).
+    WalkTo {
+        target: Pose2,
+        avoid_ball: Option<Point2<f64>>,
+    },
+    /// The blocking crouch (thesis §4.7) where the robot stands.
+    Crouch,
 }
 
 /// One cycle's decision.
@@ -30,44 +54,201 @@ pub struct Decision {
     pub say: Option<SayMessage>,
 }
 
+/// A beam is sent again in the same beam mode only if its target moved
+/// this much (m, deg): the server adds noise to every beam (protocol.md §7).
+const BEAM_AGAIN_M: f64 = 0.05;
+const BEAM_AGAIN_DEG: f64 = 3.0;
+
 /// One player's strategy state.
 #[derive(Debug, Clone)]
 pub struct Strategy {
     formation: BeamFormation,
-    /// The play mode in which this player last beamed (once per entry into a
-    /// beam mode).
-    beamed_in: Option<crate::world::game::PlayMode>,
+    behaviour: BehaviourParams,
+    setplays: Option<SetplayAdapter>,
+    /// The beam mode in which this player last beamed, and where to.
+    beamed: Option<(PlayMode, Beam)>,
 }
 
 impl Strategy {
     pub fn new(formation: BeamFormation) -> Strategy {
         Strategy {
             formation,
-            beamed_in: None,
+            behaviour: BehaviourParams::builtin(),
+            setplays: None,
+            beamed: None,
         }
     }
 
-    /// This cycle's decision: beam to the formation's kick-off place once
-    /// each time a beam mode begins (the side and unum must be known), and
-    /// stand otherwise.
+    /// Runs these setplays (from `setplay::load_setplays`) for player `me`.
+    pub fn with_setplays(mut self, book: Vec<BoundSetplay>, me: u8) -> Strategy {
+        self.setplays = Some(SetplayAdapter::new(book, me, &self.formation));
+        self
+    }
+
+    /// Uses these behaviour parameters (`params/behaviour.toml`).
+    pub fn with_behaviour(mut self, behaviour: BehaviourParams) -> Strategy {
+        self.behaviour = behaviour;
+        self
+    }
+
+    /// The running setplay, step and role, if any.
+    pub fn setplay_status(&self) -> Option<crate::setplay::executor::Status<'_>> {
+        self.setplays.as_ref()?.status()
+    }
+
+    /// This cycle's decision: the running setplay's order if it gives one;
+    /// else normal play: beam to the formation's kick-off place in a beam
+    /// mode, the nearest player walks to the ball in play-on
+    /// ([`behaviour::nearest_to_ball`]), the others stand. Beams go once
+    /// each time a beam mode begins (again only if the target moves), and
+    /// only when the side is known.
     pub fn decide(&mut self, world: &World) -> Decision {
         let mode = world.game.play_mode();
-        let mut beam = None;
-        match mode {
-            Some(m) if m.allows_beam() => {
-                if self.beamed_in != Some(m) && world.game.side.is_some() {
-                    if let Some(unum) = world.game.unum {
-                        beam = self.formation.position(unum);
-                        self.beamed_in = Some(m);
-                    }
+        let beam_mode = mode.is_some_and(|m| m.allows_beam());
+        if !beam_mode {
+            self.beamed = None;
+        }
+        let own = own_pose(world);
+        let cycle = self.setplays.as_mut().and_then(|a| a.tick(world));
+        let say = cycle
+            .as_ref()
+            .and_then(|c| c.tick.say)
+            .and_then(|m| m.to_say());
+        let (order, beam_to) = match cycle.as_ref().and_then(|c| c.tick.order.map(|o| (o, c))) {
+            Some((o, c)) => {
+                let ctx = OrderContext {
+                    beam_mode,
+                    own,
+                    ball: c.ball.pos,
+                };
+                setplay_orders::from_setplay(&o, &ctx, &self.behaviour)
+            }
+            None => self.normal_play(world, mode, cycle.map(|c| c.play_mode)),
+        };
+        let beam = match (beam_to, mode) {
+            (Some(b), Some(m)) if beam_mode && world.game.side.is_some() => self.beam_once(m, b),
+            _ => None,
+        };
+        Decision { order, beam, say }
+    }
+
+    fn normal_play(
+        &self,
+        world: &World,
+        mode: Option<PlayMode>,
+        setplay_mode: Option<SetplayMode>,
+    ) -> (Order, Option<Beam>) {
+        if mode.is_some_and(|m| m.allows_beam()) {
+            let beam = world.game.unum.and_then(|u| self.formation.position(u));
+            return (Order::Stand, beam);
+        }
+        if mode == Some(PlayMode::PlayOn) && self.behaviour.nearest_walks_to_ball {
+            let ball = setplay_mode
+                .map(|m| setplay_adapter::setplay_ball(world, m).pos)
+                .or_else(|| world.ball.position().map(|p| Point2::new(p.x, p.y)));
+            if let Some(ball) = ball {
+                if world.ball.known() && behaviour::nearest_to_ball(world, ball) {
+                    let goal = Point2::new(field::HALF_LENGTH, 0.0);
+                    return (
+                        behaviour::approach_ball_for_kick(ball, goal, &self.behaviour),
+                        None,
+                    );
                 }
             }
-            _ => self.beamed_in = None,
         }
-        Decision {
-            order: Order::Stand,
-            beam,
-            say: None,
+        (Order::Stand, None)
+    }
+
+    fn beam_once(&mut self, mode: PlayMode, b: Beam) -> Option<Beam> {
+        if let Some((m, last)) = self.beamed {
+            let same = m == mode
+                && (last.x - b.x).hypot(last.y - b.y) < BEAM_AGAIN_M
+                && (last.rotation_deg - b.rotation_deg).abs() < BEAM_AGAIN_DEG;
+            if same {
+                return None;
+            }
         }
+        self.beamed = Some((mode, b));
+        Some(b)
+    }
+}
+
+/// The torso's pose in the team frame, when localized.
+pub fn own_pose(world: &World) -> Option<Pose2> {
+    let p = world.torso_position()?;
+    let h = world.torso_heading()?;
+    Some(Pose2::new(p.x, p.y, h)).filter(Pose2::is_finite)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::parse;
+    use crate::setplay::load_setplays;
+    use crate::world::WorldConfig;
+    use std::path::Path;
+
+    fn setup(unum: u8) -> (Strategy, World) {
+        let book = load_setplays(Path::new("setplays")).unwrap();
+        let s = Strategy::new(BeamFormation::builtin()).with_setplays(book, unum);
+        let w = World::new(WorldConfig {
+            robot_type: None,
+            team_name: Some("nao3d".to_owned()),
+            unum: Some(unum),
+            side: None,
+        });
+        (s, w)
+    }
+
+    #[test]
+    fn the_passer_beams_to_the_setplay_place_not_the_formation() {
+        let (mut s, mut w) = setup(11);
+        w.update(&parse(b"(GS (unum 11) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        let d = s.decide(&w);
+        let b = d.beam.expect("a beam");
+        assert!((b.x + 0.3).abs() < 1e-9 && b.y.abs() < 1e-9, "{b:?}");
+        assert_eq!(d.order, Order::Stand);
+        assert!(d.say.is_some_and(|m| m.as_str().starts_with('$')));
+        // once
+        assert!(s.decide(&w).beam.is_none());
+        // a player without a part beams to its formation place
+        let (mut s, mut w) = setup(4);
+        w.update(&parse(b"(GS (unum 4) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        let b = s.decide(&w).beam.unwrap();
+        assert_eq!((b.x, b.y), (-11.0, 0.0));
+    }
+
+    #[test]
+    fn at_our_kick_off_the_passer_goes_to_the_ball_and_others_stand() {
+        let (mut s, mut w) = setup(11);
+        w.update(&parse(b"(GS (unum 11) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        s.decide(&w);
+        w.update(&parse(b"(GS (t 0.00) (pm KickOff_Left))").unwrap());
+        let d = s.decide(&w);
+        assert!(d.beam.is_none());
+        let Order::WalkTo { target, avoid_ball } = d.order else {
+            panic!("{:?}", d.order)
+        };
+        assert_eq!(avoid_ball, Some(Point2::origin()));
+        assert!(target.position().coords.norm() < 0.25, "{target:?}");
+        let status = s.setplay_status().unwrap();
+        assert_eq!((status.step, status.role), ("pass", Some("passer")));
+        let (mut s, mut w) = setup(4);
+        w.update(&parse(b"(GS (unum 4) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        s.decide(&w);
+        w.update(&parse(b"(GS (t 0.00) (pm KickOff_Left))").unwrap());
+        assert_eq!(s.decide(&w).order, Order::Stand);
+    }
+
+    #[test]
+    fn without_setplays_the_formation_beam_stays() {
+        let mut s = Strategy::new(BeamFormation::builtin());
+        let mut w = World::new(WorldConfig::default());
+        w.update(&parse(b"(GS (unum 7) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        let b = s.decide(&w).beam.unwrap();
+        assert_eq!((b.x, b.y), (-5.0, 0.0));
+        w.update(&parse(b"(GS (t 0.00) (pm PlayOn))").unwrap());
+        // not localized: nobody walks to the ball
+        assert_eq!(s.decide(&w).order, Order::Stand);
     }
 }

@@ -24,7 +24,7 @@ use nalgebra::{Point2, Vector2};
 use serde::Deserialize;
 
 use super::footsteps::WalkCommand;
-use crate::agent::config::{parse_toml, ConfigError};
+use crate::agent::config::{load_checked, parse_checked, ConfigError, Validate};
 
 /// A pose on the field: position (m) and heading (rad, 0 = towards the
 /// opponent goal, counter-clockwise positive), team frame.
@@ -95,22 +95,12 @@ pub const DEFAULT_WALK_TO_TOML: &str = include_str!("../../../params/walk_to.tom
 
 impl WalkToParams {
     pub fn load(path: &Path) -> Result<WalkToParams, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        WalkToParams::parse(path, &text)
+        load_checked(path)
     }
 
     /// Parses and checks the file's text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<WalkToParams, ConfigError> {
-        let p: WalkToParams = parse_toml(path, text)?;
-        p.validate().map_err(|message| ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        })?;
-        Ok(p)
+        parse_checked(path, text)
     }
 
     /// The crate's copy of `params/walk_to.toml` (a test keeps it valid).
@@ -118,7 +108,9 @@ impl WalkToParams {
         WalkToParams::parse(Path::new("params/walk_to.toml"), DEFAULT_WALK_TO_TOML)
             .unwrap_or_else(|e| panic!("built-in params/walk_to.toml: {e}"))
     }
+}
 
+impl Validate for WalkToParams {
     fn validate(&self) -> Result<(), String> {
         let fields = [
             ("far_distance", self.far_distance),

@@ -1,0 +1,199 @@
+//! Ball behaviours for as long as kicks do not exist: walking to the
+//! approach pose behind the ball for a wanted direction (what a kick would
+//! start from), dribbling by walking through the ball, and, in normal play,
+//! the player nearest the ball walking to it. Each is a clearly named
+//! approach-only behaviour: nothing here kicks.
+//!
+//! Why the approach pose: a kick is taken from behind the ball on the line
+//! to its target, facing the target (thesis §4.4: the kick skill's own
+//! approach tolerances, which a setplay's `Approach` deltas widen). Walking
+//! there is the part of a kick that exists today.
+
+use std::path::Path;
+
+use nalgebra::{Point2, Vector2};
+use serde::Deserialize;
+
+use super::Order;
+use crate::agent::config::{load_checked, parse_checked, ConfigError, Validate};
+use crate::setplay::roles::GOALIE;
+use crate::skills::walk::Pose2;
+use crate::world::World;
+
+/// The tunables of `params/behaviour.toml`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BehaviourParams {
+    /// Behind the ball's centre on the line to the target, m.
+    pub approach_distance: f64,
+    /// Dribble: walk this far beyond the ball, m.
+    pub dribble_push: f64,
+    /// Dribble: "behind the ball" within this of the line, m.
+    pub dribble_lane: f64,
+    /// Normal play: the nearest player walks to the ball.
+    pub nearest_walks_to_ball: bool,
+}
+
+/// The built-in copy of `params/behaviour.toml`.
+pub const DEFAULT_BEHAVIOUR_TOML: &str = include_str!("../../params/behaviour.toml");
+
+impl BehaviourParams {
+    pub fn load(path: &Path) -> Result<BehaviourParams, ConfigError> {
+        load_checked(path)
+    }
+
+    /// Parses and checks the file's text; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<BehaviourParams, ConfigError> {
+        parse_checked(path, text)
+    }
+
+    /// The crate's copy of `params/behaviour.toml` (a test keeps it valid).
+    pub fn builtin() -> BehaviourParams {
+        BehaviourParams::parse(Path::new("params/behaviour.toml"), DEFAULT_BEHAVIOUR_TOML)
+            .unwrap_or_else(|e| panic!("built-in params/behaviour.toml: {e}"))
+    }
+}
+
+impl Validate for BehaviourParams {
+    fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("approach_distance", self.approach_distance),
+            ("dribble_push", self.dribble_push),
+            ("dribble_lane", self.dribble_lane),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v < 2.0) {
+                return Err(format!("{name} = {v}: expected 0 < {name} < 2 m"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The unit direction from the ball to `target`; towards the opponent goal
+/// when the target is (nearly) the ball itself.
+fn kick_direction(ball: Point2<f64>, target: Point2<f64>) -> Vector2<f64> {
+    let d = target - ball;
+    let n = d.norm();
+    if n > 1e-6 && n.is_finite() {
+        d / n
+    } else {
+        Vector2::x()
+    }
+}
+
+/// Approach only (no kick exists yet): walk to the pose behind `ball`
+/// for kicking it towards `target`, walking around the ball on the way.
+pub fn approach_ball_for_kick(
+    ball: Point2<f64>,
+    target: Point2<f64>,
+    params: &BehaviourParams,
+) -> Order {
+    let u = kick_direction(ball, target);
+    let at = ball - u * params.approach_distance;
+    Order::WalkTo {
+        target: Pose2::new(at.x, at.y, u.y.atan2(u.x)),
+        avoid_ball: Some(ball),
+    }
+}
+
+/// Dribble by walking: approach the ball from behind (as for a kick), and
+/// once behind it, walk through it towards `target` so that the ball is
+/// pushed along.
+pub fn dribble_by_walking_through(
+    ball: Point2<f64>,
+    target: Point2<f64>,
+    own: Option<Pose2>,
+    params: &BehaviourParams,
+) -> Order {
+    let u = kick_direction(ball, target);
+    let behind = own.is_some_and(|p| {
+        let r = p.position() - ball;
+        let along = r.dot(&u);
+        let lateral = (u.x * r.y - u.y * r.x).abs();
+        along < 0.0 && along > -(params.approach_distance + 0.15) && lateral < params.dribble_lane
+    });
+    if !behind {
+        return approach_ball_for_kick(ball, target, params);
+    }
+    let through = ball + u * params.dribble_push;
+    Order::WalkTo {
+        target: Pose2::new(through.x, through.y, u.y.atan2(u.x)),
+        avoid_ball: None,
+    }
+}
+
+/// Whether this player is the one nearest `ball` among itself and the
+/// teammates it sees (the goalie never is; ties go to the lower unum). Each
+/// agent judges on its own view, so two may both think so for a while.
+pub fn nearest_to_ball(world: &World, ball: Point2<f64>) -> bool {
+    let (Some(me), Some(pos)) = (world.game.unum, world.torso_position()) else {
+        return false;
+    };
+    if me == GOALIE {
+        return false;
+    }
+    let mine = (Point2::new(pos.x, pos.y) - ball).norm();
+    !world
+        .players
+        .teammates()
+        .filter(|t| t.unum != GOALIE && t.unum != me && !t.fallen)
+        .any(|t| {
+            let d = (Point2::new(t.pos.x, t.pos.y) - ball).norm();
+            d < mine || (d == mine && t.unum < me)
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_file_is_valid() {
+        let p = BehaviourParams::builtin();
+        assert!(p.approach_distance > 0.1);
+        let bad = DEFAULT_BEHAVIOUR_TOML.replace("dribble_push = 0.4", "dribble_push = -1");
+        assert!(BehaviourParams::parse(Path::new("b.toml"), &bad).is_err());
+        let unknown = format!("{DEFAULT_BEHAVIOUR_TOML}\nkick = true\n");
+        let e = BehaviourParams::parse(Path::new("b.toml"), &unknown).unwrap_err();
+        assert!(e.to_string().contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn the_approach_pose_is_behind_the_ball_facing_the_target() {
+        let p = BehaviourParams::builtin();
+        // the kick-off pass: from the centre back to (-2.3, -1.45)
+        let Order::WalkTo { target, avoid_ball } =
+            approach_ball_for_kick(Point2::origin(), Point2::new(-2.3, -1.45), &p)
+        else {
+            panic!("not a walk");
+        };
+        assert_eq!(avoid_ball, Some(Point2::origin()));
+        assert!((target.position().coords.norm() - 0.2).abs() < 1e-9);
+        assert!(target.x > 0.0 && target.y > 0.0, "{target:?}");
+        let want = (-1.45f64).atan2(-2.3);
+        assert!((target.heading - want).abs() < 1e-9);
+    }
+
+    #[test]
+    fn dribble_walks_through_the_ball_only_from_behind() {
+        let p = BehaviourParams::builtin();
+        let ball = Point2::new(1.0, 0.0);
+        let goal = Point2::new(15.0, 0.0);
+        // in front of the ball: first the approach
+        let front = Some(Pose2::new(1.5, 0.0, 0.0));
+        let Order::WalkTo { target, avoid_ball } =
+            dribble_by_walking_through(ball, goal, front, &p)
+        else {
+            panic!()
+        };
+        assert!(target.x < 1.0 && avoid_ball.is_some(), "{target:?}");
+        // behind it: through the ball, not around it
+        let behind = Some(Pose2::new(0.8, 0.02, 0.0));
+        let Order::WalkTo { target, avoid_ball } =
+            dribble_by_walking_through(ball, goal, behind, &p)
+        else {
+            panic!()
+        };
+        assert!((target.x - 1.4).abs() < 1e-9 && avoid_ball.is_none());
+    }
+}
