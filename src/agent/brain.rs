@@ -264,12 +264,14 @@ impl Brain {
                         .map(|pos| Obstacle {
                             pos,
                             clearance: p.player_clearance,
+                            ignore_within: p.ignore_near_target,
                         })
                         .collect();
                     if let Some(ball) = avoid_ball {
                         obstacles.push(Obstacle {
                             pos: ball,
                             clearance: p.ball_clearance,
+                            ignore_within: 0.0,
                         });
                     }
                     let c = self.walk_to.command(me, target, &obstacles);

@@ -168,7 +168,7 @@ mod tests {
             panic!("not a walk");
         };
         assert_eq!(avoid_ball, Some(Point2::origin()));
-        assert!((target.position().coords.norm() - 0.2).abs() < 1e-9);
+        assert!((target.position().coords.norm() - p.approach_distance).abs() < 1e-9);
         assert!(target.x > 0.0 && target.y > 0.0, "{target:?}");
         let want = (-1.45f64).atan2(-2.3);
         assert!((target.heading - want).abs() < 1e-9);

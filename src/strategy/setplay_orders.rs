@@ -196,7 +196,7 @@ mod tests {
         let Order::WalkTo { target, .. } = from_setplay(&shot, &ctx(false), &p).0 else {
             panic!()
         };
-        assert!((target.x + 0.2).abs() < 1e-9 && target.heading.abs() < 1e-12);
+        assert!((target.x + p.approach_distance).abs() < 1e-9 && target.heading.abs() < 1e-12);
         let dribble = SetplayOrder::Dribble {
             target: Point2::new(-2.5, 0.0),
         };

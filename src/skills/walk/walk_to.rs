@@ -17,7 +17,7 @@
 //! Pure: no state but the arrived flag, no allocation. Tunables in
 //! `params/walk_to.toml`.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::path::Path;
 
 use nalgebra::{Point2, Vector2};
@@ -49,11 +49,15 @@ impl Pose2 {
     }
 }
 
-/// Something to walk around: its centre and how far the path keeps from it.
+/// Something to walk around: its centre, how far the path keeps from it,
+/// and how near the target may be to it before it is no longer avoided (a
+/// marker's target is next to its opponent on purpose; the ball's approach
+/// pose must still be walked to around the ball: 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Obstacle {
     pub pos: Point2<f64>,
     pub clearance: f64,
+    pub ignore_within: f64,
 }
 
 /// The controller's tunables (`params/walk_to.toml`); degrees in the file.
@@ -83,7 +87,7 @@ pub struct WalkToParams {
     pub player_clearance: f64,
     /// Path clearance around the ball, m.
     pub ball_clearance: f64,
-    /// Obstacles this near the target are not walked around, m.
+    /// Players this near the target are not walked around, m.
     pub ignore_near_target: f64,
     /// Floors while not arrived, m/s and deg/s.
     pub min_speed: f64,
@@ -178,6 +182,9 @@ pub fn wrap_angle(a: f64) -> f64 {
 pub struct WalkTo {
     params: WalkToParams,
     arrived: bool,
+    /// The side (+1 left, -1 right) the last obstacle was passed on, kept
+    /// while the obstacle sits on the line (no left-right dithering).
+    side: f64,
 }
 
 impl WalkTo {
@@ -185,6 +192,7 @@ impl WalkTo {
         WalkTo {
             params,
             arrived: false,
+            side: 1.0,
         }
     }
 
@@ -232,7 +240,7 @@ impl WalkTo {
                 current.position(),
                 target.position(),
                 obstacles,
-                p.ignore_near_target,
+                &mut self.side,
             )
         };
         // The wanted heading: the path's far away, the target's near it.
@@ -273,14 +281,16 @@ impl WalkTo {
     }
 }
 
-/// The unit direction to walk in from `from` to `to`: straight, or towards
-/// a point beside the first obstacle whose clearance the straight line
-/// cuts, on the side the line passes it.
+/// The unit direction to walk in from `from` to `to`: straight, or along
+/// the tangent of the clearance circle of the nearest obstacle whose
+/// circle the straight line cuts before the target, on the side the line
+/// passes it (away from it when already inside the circle). `side` keeps
+/// the last side while the obstacle is nearly on the line.
 fn path_direction(
     from: Point2<f64>,
     to: Point2<f64>,
     obstacles: &[Obstacle],
-    ignore_near_target: f64,
+    side: &mut f64,
 ) -> Vector2<f64> {
     let d = to - from;
     let dist = d.norm();
@@ -288,43 +298,41 @@ fn path_direction(
         return Vector2::zeros();
     }
     let u = d / dist;
-    let mut first: Option<(f64, Point2<f64>)> = None;
+    // (distance to it, obstacle, lateral offset of its centre from the line)
+    let mut nearest: Option<(f64, &Obstacle, f64)> = None;
     for o in obstacles {
         if !(o.pos.x.is_finite() && o.pos.y.is_finite() && o.clearance > 0.0) {
             continue;
         }
         let r = o.pos - from;
         let along = r.dot(&u);
-        if along <= 0.0 || along >= dist || (o.pos - to).norm() < ignore_near_target {
+        if along <= 0.0 || along >= dist || (o.pos - to).norm() < o.ignore_within {
             continue;
         }
         // positive: the obstacle is left of the line
         let lateral = u.x * r.y - u.y * r.x;
-        if lateral.abs() >= o.clearance {
+        let rn = r.norm();
+        if lateral.abs() >= o.clearance || nearest.is_some_and(|(n, _, _)| n <= rn) {
             continue;
         }
-        if first.is_some_and(|(a, _)| a <= along) {
-            continue;
-        }
-        let away = if lateral >= 0.0 {
-            Vector2::new(u.y, -u.x)
-        } else {
-            Vector2::new(-u.y, u.x)
-        };
-        first = Some((along, o.pos + away * o.clearance));
+        nearest = Some((rn, o, lateral));
     }
-    match first {
-        Some((_, waypoint)) => {
-            let w = waypoint - from;
-            let n = w.norm();
-            if n > 1e-9 {
-                w / n
-            } else {
-                u
-            }
-        }
-        None => u,
+    let Some((rn, o, lateral)) = nearest else {
+        return u;
+    };
+    if lateral.abs() > 0.05 * o.clearance {
+        // pass on the side away from the obstacle
+        *side = if lateral > 0.0 { -1.0 } else { 1.0 };
     }
+    let r = o.pos - from;
+    let c = o.clearance;
+    let offset = if rn > c {
+        (c / rn).asin()
+    } else {
+        FRAC_PI_2 + (c - rn) / c * FRAC_PI_4
+    };
+    let a = r.y.atan2(r.x) + *side * offset;
+    Vector2::new(a.cos(), a.sin())
 }
 
 /// Forward and sideways speeds within the controller's elliptic limit.
@@ -512,6 +520,7 @@ mod tests {
             let o = [Obstacle {
                 pos: Point2::new(ox, oy),
                 clearance: p.player_clearance,
+                ignore_within: p.ignore_near_target,
             }];
             let (t, r, closest) = run(start, target, &o, 40.0);
             assert!(t.is_some(), "obstacle ({ox}, {oy}): stuck at {:?}", r.pose);
@@ -528,10 +537,48 @@ mod tests {
             &[Obstacle {
                 pos: Point2::new(-2.5, 0.0),
                 clearance: 0.0,
+                ignore_within: 0.0,
             }],
             40.0,
         );
         assert!(closest < 0.05, "{closest}");
+    }
+
+    /// The kick approach: from in front of the ball to 0.22 m behind it,
+    /// around the ball (as the passer at the kick-off must: its pass goes
+    /// backwards), never nearer to it than the target is.
+    #[test]
+    fn walks_around_the_ball_to_a_pose_behind_it() {
+        let p = WalkToParams::builtin();
+        let ball = Point2::new(0.0, 0.0);
+        let o = [Obstacle {
+            pos: ball,
+            clearance: p.ball_clearance,
+            ignore_within: 0.0,
+        }];
+        let target = Pose2::new(0.19, 0.12, (-1.45f64).atan2(-2.3));
+        for start in [
+            Pose2::new(-0.3, 0.0, 0.0),
+            Pose2::new(-0.3, 0.05, 0.2),
+            Pose2::new(-0.25, -0.02, -0.1),
+            Pose2::new(-1.0, 0.5, 1.0),
+        ] {
+            let (t, r, closest) = run(start, target, &o, 40.0);
+            assert!(t.is_some(), "from {start:?}: stuck at {:?}", r.pose);
+            // the target itself is 0.22 m from the ball: no nearer than that
+            let at_target = (target.position() - ball).norm();
+            assert!(
+                closest > at_target - 0.02,
+                "from {start:?}: passed {closest:.2} m from the ball"
+            );
+        }
+        // the control: straight through, the ball would be hit
+        let none = [Obstacle {
+            clearance: 0.0,
+            ..o[0]
+        }];
+        let (_, _, closest) = run(Pose2::new(-0.3, 0.0, 0.0), target, &none, 40.0);
+        assert!(closest < 0.1, "{closest}");
     }
 
     #[test]
@@ -544,16 +591,19 @@ mod tests {
         let beside = [Obstacle {
             pos: Point2::new(1.5, 0.8),
             clearance: p.player_clearance,
+            ignore_within: p.ignore_near_target,
         }];
         assert_eq!(c.command(from, to, &beside), straight);
         let at_target = [Obstacle {
             pos: Point2::new(3.1, 0.0),
             clearance: p.player_clearance,
+            ignore_within: p.ignore_near_target,
         }];
         assert_eq!(c.command(from, to, &at_target), straight);
         let behind = [Obstacle {
             pos: Point2::new(-0.3, 0.0),
             clearance: p.player_clearance,
+            ignore_within: p.ignore_near_target,
         }];
         assert_eq!(c.command(from, to, &behind), straight);
     }
