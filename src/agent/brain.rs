@@ -43,6 +43,13 @@ pub struct Brain {
     crouch_motion: Option<Motion>,
     /// Playing the crouch (started when an `Order::Crouch` begins).
     crouch: Option<KeyframePlayer>,
+    /// Rising from the crouch into the walk's stand: the angles when the
+    /// crouch ended and the seconds since.
+    rise: Option<(Joints<Option<f64>>, f64)>,
+    /// How long the rise takes: twice the crouch's own transition
+    /// (`params/crouch.toml`). Live (2026-12-13) two of five wall players
+    /// fell when switched straight from the crouch to the stand targets.
+    rise_time: f64,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -77,6 +84,9 @@ impl Brain {
             walk_to: WalkTo::new(WalkToParams::builtin()),
             crouch_motion: crouch_motion(robot_type),
             crouch: None,
+            rise: None,
+            rise_time: 2.0
+                * LegPoseParams::builtin_crouch().map_or(0.5, |p| p.transition.max(CYCLE)),
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -213,9 +223,10 @@ impl Brain {
             Some(c) => self
                 .controller
                 .step(&self.joint_angles, &c.targets, Some(&c.speeds)),
-            None => self
-                .controller
-                .step(&self.joint_angles, &walk.targets, None),
+            None => {
+                let targets = self.rising(&walk.targets);
+                self.controller.step(&self.joint_angles, &targets, None)
+            }
         };
         self.action.beam = beam;
         if let Some(b) = beam {
@@ -245,10 +256,10 @@ impl Brain {
     /// outside the beam modes; `WalkTo` runs the walk-to controller from
     /// the world's torso pose (and stands while that is unknown).
     fn dispatch(&mut self, order: Order) -> (WalkRequest, Option<PlayerStep>) {
-        if order != Order::Crouch {
-            self.crouch = None;
+        if order != Order::Crouch && self.crouch.take().is_some() {
+            self.rise = Some((self.joint_angles, 0.0));
         }
-        let walking = !self.beam_allowed();
+        let walking = !self.beam_allowed() && self.rise.is_none();
         let request = match order {
             Order::Walk(c) if walking => WalkRequest::Walk(c),
             Order::WalkTo { target, avoid_ball } if walking => match own_pose(&self.world) {
@@ -302,6 +313,25 @@ impl Brain {
             _ => None,
         };
         (request, crouch)
+    }
+
+    /// The stand's targets, or while rising from the crouch a smooth blend
+    /// from the crouch's angles to them (the walk stands meanwhile).
+    fn rising(&mut self, stand: &Joints<Option<f64>>) -> Joints<Option<f64>> {
+        let Some((from, t)) = self.rise.as_mut() else {
+            return *stand;
+        };
+        *t += CYCLE;
+        let u = (*t / self.rise_time).clamp(0.0, 1.0);
+        let s = 0.5 - 0.5 * (std::f64::consts::PI * u).cos();
+        let out = Joints::from_fn(|j| match (from[j], stand[j]) {
+            (Some(a), Some(b)) => Some(a + (b - a) * s),
+            (_, b) => b,
+        });
+        if u >= 1.0 {
+            self.rise = None;
+        }
+        out
     }
 }
 
@@ -455,8 +485,27 @@ mod tests {
             );
             // the knee is driven toward the deep crouch, not the stand
             assert!(out.contains("(lle4 -"), "{out}");
-            let (_, crouch) = b.dispatch(Order::Stand);
-            assert!(crouch.is_none() && b.crouch.is_none());
+            // leaving it: a rise into the stand first, no walking meanwhile
+            b.set_order(Order::Walk(crate::skills::walk::WalkCommand {
+                forward: 0.2,
+                left: 0.0,
+                turn: 0.0,
+            }));
+            out.clear();
+            b.act(&mut out);
+            assert!(b.crouch.is_none() && b.rise.is_some());
+            let rise_cycles = (b.rise_time / CYCLE).ceil() as usize;
+            for _ in 1..rise_cycles {
+                out.clear();
+                b.act(&mut out);
+                assert_eq!(
+                    b.walk.engine().mode(),
+                    crate::skills::walk::WalkMode::Standing
+                );
+            }
+            out.clear();
+            b.act(&mut out);
+            assert!(b.rise.is_none(), "type {t}: still rising");
         }
     }
 

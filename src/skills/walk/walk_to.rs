@@ -320,7 +320,9 @@ fn path_direction(
     let Some((rn, o, lateral)) = nearest else {
         return u;
     };
-    if lateral.abs() > 0.05 * o.clearance {
+    // a side is kept until the line clearly passes the other way (live,
+    // the pose estimate's centimetres of noise flipped it near the ball)
+    if lateral.abs() > 0.3 * o.clearance {
         // pass on the side away from the obstacle
         *side = if lateral > 0.0 { -1.0 } else { 1.0 };
     }
