@@ -8,16 +8,26 @@
 use nalgebra::Vector3;
 
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
-use crate::skills::joint_control::{JointControlGains, JointController};
+use crate::setplay::bind::BoundSetplay;
+use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
+use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
+use crate::skills::pose::LegPoseParams;
 use crate::skills::stand::StandPose;
-use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
+use crate::skills::walk::{
+    Obstacle, WalkCommand, WalkParameterSet, WalkRequest, WalkSkill, WalkTo, WalkToParams,
+};
+use crate::strategy::behaviour::BehaviourParams;
 use crate::strategy::formation::BeamFormation;
-use crate::strategy::{Decision, Order, Strategy};
+use crate::strategy::{own_pose, Decision, Order, Strategy};
 use crate::world::{World, WorldConfig};
+
+/// Players farther than this are no obstacles to the walk-to path, m.
+const OBSTACLE_RANGE: f64 = 4.0;
 
 /// One player's state and decisions.
 pub struct Brain {
     robot_type: RobotType,
+    requested_unum: u8,
     unum: Option<u8>,
     side: Option<Side>,
     play_mode: String,
@@ -26,6 +36,20 @@ pub struct Brain {
     stand: StandPose,
     controller: JointController,
     walk: WalkSkill,
+    walk_to: WalkTo,
+    /// The move into the blocking crouch for this type (from
+    /// `params/crouch.toml`, solved once at start; `None` if the IK could
+    /// not reach it: the robot then stands instead).
+    crouch_motion: Option<Motion>,
+    /// Playing the crouch (started when an `Order::Crouch` begins).
+    crouch: Option<KeyframePlayer>,
+    /// Rising from the crouch into the walk's stand: the angles when the
+    /// crouch ended and the seconds since.
+    rise: Option<(Joints<Option<f64>>, f64)>,
+    /// How long the rise takes: twice the crouch's own transition
+    /// (`params/crouch.toml`). Live (2026-12-13) two of five wall players
+    /// fell when switched straight from the crouch to the stand targets.
+    rise_time: f64,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -50,6 +74,7 @@ impl Brain {
         );
         Brain {
             robot_type,
+            requested_unum: unum,
             unum: None,
             side: None,
             play_mode: String::new(),
@@ -58,6 +83,12 @@ impl Brain {
             stand,
             controller: JointController::new(robot_type, JointControlGains::builtin()),
             walk,
+            walk_to: WalkTo::new(WalkToParams::builtin()),
+            crouch_motion: crouch_motion(robot_type),
+            crouch: None,
+            rise: None,
+            rise_time: 2.0
+                * LegPoseParams::builtin_crouch().map_or(0.5, |p| p.transition.max(CYCLE)),
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -98,6 +129,29 @@ impl Brain {
             &self.stand,
         );
         self
+    }
+
+    /// Runs these setplays (`setplay::load_setplays`) as this unum.
+    pub fn with_setplays(mut self, book: Vec<BoundSetplay>) -> Brain {
+        self.strategy = self.strategy.with_setplays(book, self.requested_unum);
+        self
+    }
+
+    /// Uses these walk-to controller parameters (`params/walk_to.toml`).
+    pub fn with_walk_to(mut self, params: WalkToParams) -> Brain {
+        self.walk_to = WalkTo::new(params);
+        self
+    }
+
+    /// Uses these ball-behaviour parameters (`params/behaviour.toml`).
+    pub fn with_behaviour(mut self, params: BehaviourParams) -> Brain {
+        self.strategy = self.strategy.with_behaviour(params);
+        self
+    }
+
+    /// The strategy (its setplay status, for logs and tests).
+    pub fn strategy(&self) -> &Strategy {
+        &self.strategy
     }
 
     /// Uses these joint-controller gains.
@@ -183,26 +237,125 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
-        let request = match order {
-            Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
-            Order::WalkStraight(c) if !self.beam_allowed() => {
-                WalkRequest::Walk(self.hold_heading(c))
-            }
-            _ => WalkRequest::Stand,
-        };
-        if !matches!(order, Order::WalkStraight(_)) || self.beam_allowed() {
-            self.held_heading = None;
-        }
+        let (request, crouch) = self.dispatch(order);
         let walk = self.walk.step(request, self.gyro);
-        self.action.joint_speeds = self
-            .controller
-            .step(&self.joint_angles, &walk.targets, None);
+        self.action.joint_speeds = match crouch {
+            Some(c) => self
+                .controller
+                .step(&self.joint_angles, &c.targets, Some(&c.speeds)),
+            None => {
+                let targets = self.rising(&walk.targets);
+                self.controller.step(&self.joint_angles, &targets, None)
+            }
+        };
         self.action.beam = beam;
         if let Some(b) = beam {
             self.world.beamed(b.x, b.y, b.rotation_deg);
         }
         self.action.say = say;
         self.action.encode(self.robot_type, out);
+    }
+}
+
+/// The crouch for `robot_type`, solved once.
+fn crouch_motion(robot_type: RobotType) -> Option<Motion> {
+    let params = LegPoseParams::builtin_crouch()
+        .map_err(|e| tracing::warn!("crouch pose: {e}"))
+        .ok()?;
+    params
+        .motion("crouch", robot_type)
+        .map_err(|e| tracing::warn!("crouch pose for type {}: {e}", robot_type.id()))
+        .ok()
+}
+
+impl Brain {
+    /// The order dispatch, in one place: the order as this cycle's walk
+    /// request, plus the crouch's joint targets when crouching (which then
+    /// replace the walk's; the walk is held in Stand meanwhile, so it
+    /// starts from a stand when the crouch ends). Walking of any kind only
+    /// outside the beam modes; `WalkTo` runs the walk-to controller from
+    /// the world's torso pose (and stands while that is unknown).
+    fn dispatch(&mut self, order: Order) -> (WalkRequest, Option<PlayerStep>) {
+        if order != Order::Crouch && self.crouch.take().is_some() {
+            self.rise = Some((self.joint_angles, 0.0));
+        }
+        let walking = !self.beam_allowed() && self.rise.is_none();
+        if !matches!(order, Order::WalkStraight(_)) || !walking {
+            self.held_heading = None;
+        }
+        let request = match order {
+            Order::Walk(c) if walking => WalkRequest::Walk(c),
+            Order::WalkStraight(c) if walking => WalkRequest::Walk(self.hold_heading(c)),
+            Order::WalkTo { target, avoid_ball } if walking => match own_pose(&self.world) {
+                Some(me) => {
+                    let p = *self.walk_to.params();
+                    let mut obstacles: smallvec::SmallVec<[Obstacle; 24]> = self
+                        .world
+                        .players
+                        .list
+                        .iter()
+                        .map(|o| nalgebra::Point2::new(o.pos.x, o.pos.y))
+                        .filter(|o| (o - me.position()).norm() < OBSTACLE_RANGE)
+                        .map(|pos| Obstacle {
+                            pos,
+                            clearance: p.player_clearance,
+                            ignore_within: p.ignore_near_target,
+                        })
+                        .collect();
+                    if let Some(ball) = avoid_ball {
+                        obstacles.push(Obstacle {
+                            pos: ball,
+                            clearance: p.ball_clearance,
+                            ignore_within: 0.0,
+                        });
+                    }
+                    let c = self.walk_to.command(me, target, &obstacles);
+                    if c.is_zero() {
+                        WalkRequest::Stand
+                    } else {
+                        WalkRequest::Walk(c)
+                    }
+                }
+                None => WalkRequest::Stand,
+            },
+            _ => WalkRequest::Stand,
+        };
+        let crouch = match (order, &self.crouch_motion) {
+            (Order::Crouch, Some(motion)) => {
+                let robot_type = self.robot_type;
+                let player = self
+                    .crouch
+                    .get_or_insert_with(|| KeyframePlayer::start(motion, robot_type, false));
+                let up = self.world.body.orientation.rotation().column(2).z;
+                let body = BodyState {
+                    angles: self.joint_angles,
+                    torso_tilt: up.clamp(-1.0, 1.0).acos(),
+                    angular_speed: self.gyro.map_or(0.0, |g| g.norm()),
+                };
+                Some(player.step(CYCLE, &body))
+            }
+            _ => None,
+        };
+        (request, crouch)
+    }
+
+    /// The stand's targets, or while rising from the crouch a smooth blend
+    /// from the crouch's angles to them (the walk stands meanwhile).
+    fn rising(&mut self, stand: &Joints<Option<f64>>) -> Joints<Option<f64>> {
+        let Some((from, t)) = self.rise.as_mut() else {
+            return *stand;
+        };
+        *t += CYCLE;
+        let u = (*t / self.rise_time).clamp(0.0, 1.0);
+        let s = 0.5 - 0.5 * (std::f64::consts::PI * u).cos();
+        let out = Joints::from_fn(|j| match (from[j], stand[j]) {
+            (Some(a), Some(b)) => Some(a + (b - a) * s),
+            (_, b) => b,
+        });
+        if u >= 1.0 {
+            self.rise = None;
+        }
+        out
     }
 }
 
@@ -296,5 +449,113 @@ mod tests {
             b.walk.engine().mode(),
             crate::skills::walk::WalkMode::Walking
         );
+    }
+
+    fn all_leg_angles() -> &'static str {
+        "(HJ (n llj1) (ax 0.00))(HJ (n llj2) (ax 0.00))(HJ (n llj3) (ax 0.00))(HJ (n llj4) (ax 0.00))(HJ (n llj5) (ax 0.00))(HJ (n llj6) (ax 0.00))(HJ (n rlj1) (ax 0.00))(HJ (n rlj2) (ax 0.00))(HJ (n rlj3) (ax 0.00))(HJ (n rlj4) (ax 0.00))(HJ (n rlj5) (ax 0.00))(HJ (n rlj6) (ax 0.00))(HJ (n laj1) (ax 0.00))(HJ (n laj2) (ax 0.00))(HJ (n raj1) (ax 0.00))(HJ (n raj2) (ax 0.00))"
+    }
+
+    /// `Order::Crouch` plays the crouch of `params/crouch.toml` for the
+    /// type: after its transition the targets are the crouch's, the walk
+    /// stands meanwhile, and any other order leaves it.
+    #[test]
+    fn crouch_order_yields_the_crouch_targets() {
+        for t in [0u8, 3, 4] {
+            let robot_type = RobotType::new(t).unwrap();
+            let mut b = Brain::new(
+                robot_type,
+                5,
+                StandPose::builtin(),
+                BeamFormation::builtin(),
+            );
+            let want = LegPoseParams::builtin_crouch()
+                .unwrap()
+                .targets(robot_type)
+                .unwrap();
+            b.perceive(
+                &parse(
+                    format!(
+                        "(GS (unum 5) (team left) (t 0.00) (pm PlayOn)){}",
+                        all_leg_angles()
+                    )
+                    .as_bytes(),
+                )
+                .unwrap(),
+            );
+            b.set_order(Order::Crouch);
+            let mut out = String::new();
+            // the transition is under a second
+            let mut last = None;
+            for _ in 0..60 {
+                out.clear();
+                b.act(&mut out);
+                let (request, crouch) = b.dispatch(Order::Crouch);
+                assert_eq!(request, WalkRequest::Stand);
+                last = crouch;
+            }
+            let step = last.expect("crouch targets");
+            for j in [
+                crate::protocol::JointId::LeftKneePitch,
+                crate::protocol::JointId::RightHipPitch,
+                crate::protocol::JointId::LeftShoulderRoll,
+            ] {
+                let (got, want) = (step.targets[j].unwrap(), want[j].unwrap());
+                assert!((got - want).abs() < 1e-9, "type {t} {j:?}: {got} vs {want}");
+            }
+            assert_eq!(
+                b.walk.engine().mode(),
+                crate::skills::walk::WalkMode::Standing
+            );
+            // the knee is driven toward the deep crouch, not the stand
+            assert!(out.contains("(lle4 -"), "{out}");
+            // leaving it: a rise into the stand first, no walking meanwhile
+            b.set_order(Order::Walk(crate::skills::walk::WalkCommand {
+                forward: 0.2,
+                left: 0.0,
+                turn: 0.0,
+            }));
+            out.clear();
+            b.act(&mut out);
+            assert!(b.crouch.is_none() && b.rise.is_some());
+            let rise_cycles = (b.rise_time / CYCLE).ceil() as usize;
+            for _ in 1..rise_cycles {
+                out.clear();
+                b.act(&mut out);
+                assert_eq!(
+                    b.walk.engine().mode(),
+                    crate::skills::walk::WalkMode::Standing
+                );
+            }
+            out.clear();
+            b.act(&mut out);
+            assert!(b.rise.is_none(), "type {t}: still rising");
+        }
+    }
+
+    #[test]
+    fn walk_to_stands_until_localized_and_in_beam_modes() {
+        let mut b = brain();
+        let order = Order::WalkTo {
+            target: crate::skills::walk::Pose2::new(-1.0, 0.0, 0.0),
+            avoid_ball: None,
+        };
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 0.00) (pm PlayOn))").unwrap());
+        // not localized yet
+        assert_eq!(b.dispatch(order).0, WalkRequest::Stand);
+        b.world.beamed(-3.0, 0.0, 0.0);
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        b.world.beamed(-3.0, 0.0, 0.0);
+        for _ in 0..3 {
+            b.perceive(&parse(b"(GS (t 0.00) (pm BeforeKickOff))").unwrap());
+        }
+        // beam mode: no walking
+        assert_eq!(b.dispatch(order).0, WalkRequest::Stand);
+        b.perceive(&parse(b"(GS (t 0.00) (pm PlayOn))").unwrap());
+        // localized from the beam: 2 m ahead, walks forward
+        assert!(own_pose(&b.world).is_some());
+        match b.dispatch(order).0 {
+            WalkRequest::Walk(c) => assert!(c.forward > 0.0, "{c:?}"),
+            r => panic!("{r:?}"),
+        }
     }
 }

@@ -102,7 +102,13 @@ pub fn step_target(
     let lateral = if leads_side { 2.0 * c.left * t } else { 0.0 };
     let yaw = if leads_turn { 2.0 * c.turn * t } else { 0.0 };
     let offset = Vector2::new(forward, s * p.foot_separation + lateral);
-    let rotated = Isometry2::rotation(yaw / 2.0) * nalgebra::Point2::from(offset);
+    let mut rotated = Isometry2::rotation(yaw / 2.0) * nalgebra::Point2::from(offset);
+    // turning while stepping backward swings the foot inward: keep the
+    // soles apart
+    let min_lateral = 0.9 * p.foot_separation;
+    if rotated.y * s < min_lateral {
+        rotated.y = s * min_lateral;
+    }
     (Isometry2::new(rotated.coords, yaw), forward)
 }
 
