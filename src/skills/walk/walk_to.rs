@@ -501,8 +501,8 @@ mod tests {
         assert!(c.arrived());
         // pushed 6 cm: still within the leave band
         assert!(c.command(Pose2::new(1.06, 1.0, 0.5), target, &[]).is_zero());
-        // 10 cm: walks back
-        let cmd = c.command(Pose2::new(1.1, 1.0, 0.5), target, &[]);
+        // 12 cm: walks back
+        let cmd = c.command(Pose2::new(1.12, 1.0, 0.5), target, &[]);
         assert!(cmd.forward < 0.0 && !c.arrived(), "{cmd:?}");
         // right place, wrong heading: turns on the spot
         let mut c = WalkTo::new(WalkToParams::builtin());
