@@ -22,7 +22,7 @@ use super::players::{BrainFactory, PlayerData, PlayerKind, PlayerSpec};
 use super::server::ServerSettings;
 use super::trial::{TrialError, Worker};
 use crate::protocol::{RobotType, Side};
-use crate::skills::walk::WalkCommand;
+use crate::skills::walk::{Pose2, WalkCommand};
 use crate::strategy::Order;
 
 /// Which way to walk.
@@ -32,6 +32,8 @@ pub enum WalkDirection {
     Backward,
     Sideways,
     Turn,
+    /// Walk to a pose 3 m away at a random heading (one server only).
+    Pose,
 }
 
 #[derive(Debug, Args)]
@@ -82,7 +84,34 @@ pub fn walk_order(direction: WalkDirection, speed: f64) -> (Order, [f64; 2]) {
         WalkDirection::Backward => (Order::WalkStraight(c(-speed, 0.0, 0.0)), [-1.0, 0.0]),
         WalkDirection::Sideways => (Order::WalkStraight(c(0.0, speed, 0.0)), [0.0, 1.0]),
         WalkDirection::Turn => (Order::Walk(c(0.0, 0.0, speed.to_radians())), [0.0, 0.0]),
+        WalkDirection::Pose => (Order::Stand, [0.0, 0.0]),
     }
+}
+
+/// The kick-off place of the bench player (unum 2 in formations/beam.toml
+/// is read at run time; this is only the fallback).
+const POSE_DISTANCE: f64 = 3.0;
+
+/// The walk-to target of trial `index`: `POSE_DISTANCE` from `start` in a
+/// pseudo-random direction, at a pseudo-random heading (a fixed sequence, so
+/// runs compare).
+pub fn pose_target(start: [f64; 3], index: usize) -> Pose2 {
+    let mut x = (index as u64)
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut next = || {
+        x ^= x >> 33;
+        x = x.wrapping_mul(0xff51afd7ed558ccd);
+        x ^= x >> 33;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let dir = next() * std::f64::consts::TAU;
+    let heading = next() * std::f64::consts::TAU - std::f64::consts::PI;
+    Pose2::new(
+        start[0] + POSE_DISTANCE * dir.cos(),
+        start[1] + POSE_DISTANCE * dir.sin(),
+        heading,
+    )
 }
 
 /// Wraps an angle to (-pi, pi].
@@ -132,6 +161,79 @@ impl WalkTrack {
         self.fell |= fallen;
     }
 }
+
+/// One walk-to-pose trial: columns fell, position error m, heading error
+/// deg, time to arrive within 5 cm / 5 deg (or the limit), wall seconds.
+async fn pose_attempt(
+    w: &mut Worker,
+    spec: &PlayerSpec,
+    brains: &BrainFactory,
+    a: &WalkArgs,
+    target: Pose2,
+) -> Result<Vec<f64>, TrialError> {
+    let started = Instant::now();
+    let players = w
+        .prepare(
+            std::slice::from_ref(spec),
+            brains,
+            Duration::from_secs(20),
+            50,
+        )
+        .await?;
+    w.monitor()
+        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
+    let (mut t0, mut arrived, mut fell) = (None, None, false);
+    let mut last = None;
+    loop {
+        let s = w.monitor().next().await?;
+        if s.play_mode != Some(PlayMode::PlayOn) {
+            continue;
+        }
+        let Some(p) = s.agent(spec.side, spec.unum) else {
+            return Err(TrialError::Failed {
+                server: w.id,
+                message: "the robot left the field".into(),
+            });
+        };
+        let start = *t0.get_or_insert(s.time);
+        let elapsed = s.time - start;
+        let pos_err =
+            ((p.position.x - target.x).powi(2) + (p.position.y - target.y).powi(2)).sqrt();
+        let yaw_err = wrap(p.yaw - target.heading).abs().to_degrees();
+        last = Some((pos_err, yaw_err, elapsed));
+        fell |= p.is_fallen();
+        let inside = pos_err <= 0.05 && yaw_err <= 5.0;
+        match (inside, arrived) {
+            (true, None) => arrived = Some(elapsed),
+            (false, Some(_)) if elapsed - arrived.unwrap_or(elapsed) < 1.0 => arrived = None,
+            _ => {}
+        }
+        // done: a fall, the limit, or settled inside for a second
+        if fell || elapsed >= a.seconds || arrived.is_some_and(|t| elapsed - t >= 1.0) {
+            break;
+        }
+    }
+    w.keep(players);
+    let (pos_err, yaw_err, elapsed) = last.unwrap_or((f64::NAN, f64::NAN, 0.0));
+    Ok(vec![
+        f64::from(u8::from(fell)),
+        pos_err,
+        yaw_err,
+        arrived.unwrap_or(elapsed),
+        elapsed,
+        started.elapsed().as_secs_f64(),
+    ])
+}
+
+/// The pose bench's columns.
+pub const POSE_COLUMNS: [&str; 6] = [
+    "fell",
+    "pos_err_m",
+    "yaw_err_deg",
+    "arrive_s",
+    "time_s",
+    "wall_s",
+];
 
 async fn walk_attempt(
     w: &mut Worker,
@@ -210,11 +312,39 @@ pub fn run_walk(a: WalkArgs) -> ExitCode {
         }
     };
     let (order, dir) = walk_order(a.direction, a.speed);
-    data.order = Some(order);
+    let pose_mode = a.direction == WalkDirection::Pose;
+    let start = data.formation.position(2).map_or([-9.0, -3.0, 0.0], |b| {
+        [b.x, b.y, b.rotation_deg.to_radians()]
+    });
+    let next_target = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    if pose_mode {
+        if a.servers != 1 {
+            error!("--direction pose runs on one server (targets follow the trial order)");
+            return ExitCode::from(2);
+        }
+        data.order = None;
+    } else {
+        data.order = Some(order);
+    }
     let Some(rt) = runtime() else {
         return ExitCode::FAILURE;
     };
-    let brains = data.brains();
+    let brains: BrainFactory = if pose_mode {
+        // each fielding gets the next trial's target
+        let inner = data.brains();
+        let counter = next_target.clone();
+        std::sync::Arc::new(move |spec: &PlayerSpec| {
+            let k = counter.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            let mut b = inner(spec);
+            b.set_order(Order::WalkTo {
+                target: pose_target(start, k),
+                avoid_ball: None,
+            });
+            b
+        })
+    } else {
+        data.brains()
+    };
     let spec = PlayerSpec {
         team: "nao3d".into(),
         unum: 2,
@@ -232,7 +362,11 @@ pub fn run_walk(a: WalkArgs) -> ExitCode {
      -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
         let (spec, brains, a) = (&spec, &brains, &a);
         Box::pin(async move {
-            let r = walk_attempt(&mut w, spec, brains, a, dir).await;
+            let r = if pose_mode {
+                pose_attempt(&mut w, spec, brains, a, pose_target(start, _index)).await
+            } else {
+                walk_attempt(&mut w, spec, brains, a, dir).await
+            };
             (w, r)
         })
     };
@@ -253,7 +387,11 @@ pub fn run_walk(a: WalkArgs) -> ExitCode {
             "type": a.robot_type, "direction": format!("{:?}", a.direction).to_lowercase(),
             "speed": a.speed, "distance": a.distance, "seconds": a.seconds, "trials": a.trials,
         }),
-        &WALK_COLUMNS,
+        if pose_mode {
+            &POSE_COLUMNS[..]
+        } else {
+            &WALK_COLUMNS[..]
+        },
         rows,
         servers,
         wall,
@@ -293,6 +431,22 @@ mod tests {
             yaw += 0.2;
         }
         assert!((t.turned - 3.8).abs() < 1e-9, "{}", t.turned);
+    }
+
+    #[test]
+    fn pose_targets_are_three_metres_away_and_differ() {
+        let a = pose_target([-9.0, -3.0, 0.0], 0);
+        let b = pose_target([-9.0, -3.0, 0.0], 1);
+        for t in [a, b] {
+            let d = ((t.x + 9.0).powi(2) + (t.y + 3.0).powi(2)).sqrt();
+            assert!((d - POSE_DISTANCE).abs() < 1e-9);
+            assert!(t.heading.abs() <= std::f64::consts::PI);
+        }
+        assert!((a.x - b.x).abs() + (a.heading - b.heading).abs() > 1e-3);
+        assert_eq!(
+            pose_target([0.0, 0.0, 0.0], 5),
+            pose_target([0.0, 0.0, 0.0], 5)
+        );
     }
 
     #[test]
