@@ -62,6 +62,10 @@ pub struct KickoffArgs {
     /// Override the declaration's MaxTime (game seconds).
     #[arg(long)]
     pub max_time: Option<f64>,
+    /// Seconds between monitor updates (the server's $monitorStep, 0.04 by
+    /// default): larger is cheaper, but samples the ball height h coarser.
+    #[arg(long)]
+    pub monitor_step: Option<f64>,
 }
 
 /// Options every trainer command shares.
@@ -131,6 +135,14 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         spec.max_time = t;
     }
     spec.server.binary = a.common.server_binary.clone();
+    if let Some(step) = a.monitor_step {
+        if !(0.02..=1.0).contains(&step) {
+            return Err("--monitor-step must be within 0.02..1 s".into());
+        }
+        spec.server.monitor_step = Some(step);
+        // the settle wait counts updates: keep it at about 1 s of game time
+        spec.settle_updates = (1.0 / step).ceil() as u32;
+    }
     Ok(spec)
 }
 
