@@ -6,10 +6,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use tracing::error;
 
-use nao3d::agent::brain::{BeamFormation, Brain};
+use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
+use nao3d::skills::joint_control::JointControlGains;
 use nao3d::skills::stand::StandPose;
+use nao3d::skills::walk::{WalkCommand, WalkParameterSet};
+use nao3d::strategy::formation::BeamFormation;
+use nao3d::strategy::Order;
 
 #[derive(Parser)]
 #[command(
@@ -44,6 +48,11 @@ enum Command {
         /// Sync mode: end every reply with (syn) (for trials and benches).
         #[arg(long)]
         sync: bool,
+        /// Skill testing: walk with this constant command whenever beaming
+        /// is not allowed, instead of playing: "FORWARD,LEFT,TURN" in m/s,
+        /// m/s, deg/s.
+        #[arg(long, value_name = "FWD,LEFT,TURN", value_parser = parse_walk_command)]
+        scripted_walk: Option<WalkCommand>,
         /// Folder with the data files (params/, formations/, motions/).
         #[arg(long, default_value = ".")]
         data: PathBuf,
@@ -53,6 +62,13 @@ enum Command {
         /// A recording folder with server.sexp.
         dir: PathBuf,
     },
+    /// Validate data files (setplays, declarations, definitions); prints
+    /// `file:line: what is wrong` and exits 1 on any error.
+    Check {
+        /// The files to check.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// Score a parameter set by trials on local servers.
     Trial(nao3d::trainer::cli::TrialArgs),
     /// Measure a skill on local servers.
@@ -61,6 +77,21 @@ enum Command {
     Referee(nao3d::trainer::cli::RefereeArgs),
     /// Print the monitor's ground truth (ball, play mode, torsos) or record it.
     Monitor(nao3d::trainer::cli::MonitorArgs),
+}
+
+fn parse_walk_command(text: &str) -> Result<WalkCommand, String> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [forward, left, turn_deg] if v.iter().all(|x| x.is_finite()) => Ok(WalkCommand {
+            forward,
+            left,
+            turn: turn_deg.to_radians(),
+        }),
+        _ => Err("expected three finite numbers: FORWARD,LEFT,TURN".to_owned()),
+    }
 }
 
 fn init_logging() {
@@ -93,6 +124,7 @@ fn main() -> ExitCode {
             robot_type,
             sync,
             data,
+            scripted_walk,
         } => {
             if !valid_team_name(&team) {
                 error!("--team {team:?}: use 1-15 letters, digits, '_' or '-'");
@@ -115,7 +147,27 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let brain = Brain::new(robot_type, unum, stand, formation);
+            let walk = match WalkParameterSet::load(&data.join("params/walk.toml")) {
+                Ok(w) => w,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let gains = match JointControlGains::load(&data.join("params/joint_control.toml")) {
+                Ok(g) => g,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let mut brain = Brain::new(robot_type, unum, stand, formation)
+                .with_team(&team)
+                .with_walk_parameters(&walk)
+                .with_joint_control(gains);
+            if let Some(c) = scripted_walk {
+                brain.set_order(Order::Walk(c));
+            }
             let config = PlayerConfig {
                 host,
                 port,
@@ -145,6 +197,30 @@ fn main() -> ExitCode {
                     error!("player stopped: {e}");
                     ExitCode::FAILURE
                 }
+            }
+        }
+        Command::Check { files } => {
+            let mut failed = false;
+            for file in &files {
+                match nao3d::setplay::check_file(file) {
+                    Ok(report) => {
+                        eprintln!("{}: ok, {}", file.display(), report.summary);
+                        for note in &report.notes {
+                            eprintln!("{}: note: {note}", file.display());
+                        }
+                    }
+                    Err(diagnostics) => {
+                        failed = true;
+                        for d in &diagnostics {
+                            eprintln!("{d}");
+                        }
+                    }
+                }
+            }
+            if failed {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
             }
         }
         Command::Trial(a) => nao3d::trainer::cli::run_trial(a),

@@ -5,66 +5,15 @@
 //! standing pose through the joint controller. The world model, strategy and
 //! skills replace these pieces as they land.
 
-use std::path::Path;
+use nalgebra::Vector3;
 
-use serde::Deserialize;
-
-use crate::protocol::{Action, Beam, Joints, Perception, RobotType, Side};
-use crate::skills::joint_control::{velocity_commands, JointControlGains};
+use crate::protocol::{Action, Joints, Perception, RobotType, Side};
+use crate::skills::joint_control::{JointControlGains, JointController};
 use crate::skills::stand::StandPose;
-
-/// Kick-off positions (own-team frame) by unum, from `formations/beam.toml`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BeamFormation {
-    /// `[x, y, rotation_deg]` for unums 1..=11, in order.
-    pub positions: Vec<[f64; 3]>,
-}
-
-/// The built-in copy of `formations/beam.toml`.
-pub const DEFAULT_BEAM_TOML: &str = include_str!("../../formations/beam.toml");
-
-impl BeamFormation {
-    pub fn builtin() -> BeamFormation {
-        toml::from_str(DEFAULT_BEAM_TOML).unwrap_or(BeamFormation {
-            positions: Vec::new(),
-        })
-    }
-
-    pub fn load(path: &Path) -> Result<BeamFormation, crate::agent::config::ConfigError> {
-        let f: BeamFormation = crate::agent::config::load_toml(path)?;
-        f.validate(path)?;
-        Ok(f)
-    }
-
-    fn validate(&self, path: &Path) -> Result<(), crate::agent::config::ConfigError> {
-        let bad = |message: String| crate::agent::config::ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        };
-        if self.positions.len() != 11 {
-            return Err(bad(format!(
-                "positions: {} entries, one per unum 1..11 expected",
-                self.positions.len()
-            )));
-        }
-        for (k, [x, y, r]) in self.positions.iter().enumerate() {
-            let finite = x.is_finite() && y.is_finite() && r.is_finite();
-            if !finite || !(-15.0..=0.0).contains(x) || y.abs() > 10.0 {
-                return Err(bad(format!(
-                    "positions[{k}]: ({x}, {y}) is not in the own half"
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    pub fn position(&self, unum: u8) -> Option<Beam> {
-        let [x, y, rotation_deg] = *self.positions.get(usize::from(unum).checked_sub(1)?)?;
-        Some(Beam { x, y, rotation_deg })
-    }
-}
+use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
+use crate::strategy::formation::BeamFormation;
+use crate::strategy::{Decision, Order, Strategy};
+use crate::world::{World, WorldConfig};
 
 /// One player's state and decisions.
 pub struct Brain {
@@ -74,11 +23,16 @@ pub struct Brain {
     side: Option<Side>,
     play_mode: String,
     joint_angles: Joints<Option<f64>>,
-    stand: Joints<Option<f64>>,
-    gains: JointControlGains,
-    formation: BeamFormation,
-    beamed_in_mode: bool,
+    gyro: Option<Vector3<f64>>,
+    stand: StandPose,
+    controller: JointController,
+    walk: WalkSkill,
+    strategy: Strategy,
     action: Action,
+    /// A fixed order that replaces strategy's (scripted skill tests).
+    scripted: Option<Order>,
+    orders: Option<tokio::sync::watch::Receiver<Order>>,
+    world: World,
 }
 
 impl Brain {
@@ -88,6 +42,11 @@ impl Brain {
         stand: StandPose,
         formation: BeamFormation,
     ) -> Brain {
+        let walk = WalkSkill::new(
+            WalkParameterSet::builtin().for_type(robot_type).clone(),
+            robot_type,
+            &stand,
+        );
         Brain {
             robot_type,
             requested_unum: unum,
@@ -95,12 +54,67 @@ impl Brain {
             side: None,
             play_mode: String::new(),
             joint_angles: Joints::default(),
-            stand: stand.targets(),
-            gains: JointControlGains::default(),
-            formation,
-            beamed_in_mode: false,
+            gyro: None,
+            stand,
+            controller: JointController::new(robot_type, JointControlGains::builtin()),
+            walk,
+            strategy: Strategy::new(formation),
             action: Action::default(),
+            scripted: None,
+            orders: None,
+            world: World::new(WorldConfig {
+                robot_type: Some(robot_type),
+                team_name: None,
+                unum: Some(unum),
+                side: None,
+            }),
         }
+    }
+
+    /// Names our team, so that the world model tells teammates from
+    /// opponents (and recognises the agent's own limbs in view).
+    pub fn with_team(mut self, team: &str) -> Brain {
+        self.world = World::new(WorldConfig {
+            robot_type: Some(self.robot_type),
+            team_name: Some(team.to_owned()),
+            unum: Some(self.requested_unum),
+            side: None,
+        });
+        self
+    }
+
+    /// What the player knows.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Uses these walk parameters (from the data folder) instead of the
+    /// built-in copy.
+    pub fn with_walk_parameters(mut self, set: &WalkParameterSet) -> Brain {
+        self.walk = WalkSkill::new(
+            set.for_type(self.robot_type).clone(),
+            self.robot_type,
+            &self.stand,
+        );
+        self
+    }
+
+    /// Uses these joint-controller gains.
+    pub fn with_joint_control(mut self, gains: JointControlGains) -> Brain {
+        self.controller = JointController::new(self.robot_type, gains);
+        self
+    }
+
+    /// Takes orders from a channel (benches, trials) instead of strategy.
+    pub fn with_orders(mut self, orders: tokio::sync::watch::Receiver<Order>) -> Brain {
+        self.orders = Some(orders);
+        self
+    }
+
+    /// Sets a fixed order in place of strategy's (tests, scripted players);
+    /// beaming stays with strategy.
+    pub fn set_order(&mut self, order: Order) {
+        self.scripted = Some(order);
     }
 
     /// Our unum and side, once the server has told them.
@@ -113,6 +127,10 @@ impl Brain {
     }
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
+        self.world.update(p);
+        if p.gyro.is_some() {
+            self.gyro = p.gyro;
+        }
         for (j, a) in p.joints.iter() {
             if a.is_some() {
                 self.joint_angles[j] = *a;
@@ -129,34 +147,37 @@ impl Brain {
                 if pm != self.play_mode {
                     self.play_mode.clear();
                     self.play_mode.push_str(pm);
-                    self.beamed_in_mode = false;
                 }
             }
         }
     }
 
     fn beam_allowed(&self) -> bool {
-        matches!(
-            self.play_mode.as_str(),
-            "BeforeKickOff" | "Goal_Left" | "Goal_Right"
-        )
+        self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
 
     /// Appends this cycle's effector commands.
     pub fn act(&mut self, out: &mut String) {
-        self.action.joint_speeds = velocity_commands(
-            self.robot_type,
-            self.gains,
-            &self.joint_angles,
-            &self.stand,
-            None,
-        );
-        self.action.beam = None;
-        if self.beam_allowed() && !self.beamed_in_mode && self.identity().is_some() {
-            let unum = self.unum.unwrap_or(self.requested_unum);
-            self.action.beam = self.formation.position(unum);
-            self.beamed_in_mode = true;
+        let mut decision = self.strategy.decide(&self.world);
+        if let Some(rx) = &self.orders {
+            decision.order = *rx.borrow();
+        } else if let Some(order) = self.scripted {
+            decision.order = order;
         }
+        let Decision { order, beam, say } = decision;
+        let request = match order {
+            Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
+            _ => WalkRequest::Stand,
+        };
+        let walk = self.walk.step(request, self.gyro);
+        self.action.joint_speeds = self
+            .controller
+            .step(&self.joint_angles, &walk.targets, None);
+        self.action.beam = beam;
+        if let Some(b) = beam {
+            self.world.beamed(b.x, b.y, b.rotation_deg);
+        }
+        self.action.say = say;
         self.action.encode(self.robot_type, out);
     }
 }
@@ -165,6 +186,7 @@ impl Brain {
 mod tests {
     use super::*;
     use crate::protocol::parse;
+    use crate::skills::walk::WalkCommand;
 
     fn brain() -> Brain {
         Brain::new(
@@ -173,12 +195,6 @@ mod tests {
             StandPose::builtin(),
             BeamFormation::builtin(),
         )
-    }
-
-    #[test]
-    fn builtin_formation_is_valid() {
-        let f: BeamFormation = toml::from_str(DEFAULT_BEAM_TOML).unwrap();
-        f.validate(Path::new("formations/beam.toml")).unwrap();
     }
 
     #[test]
@@ -222,5 +238,40 @@ mod tests {
         // the knee bends (negative), the head is already at its target
         assert!(out.contains("(lle4 -"), "{out}");
         assert!(out.contains("(he1 0)"), "{out}");
+    }
+
+    #[test]
+    fn walks_only_outside_the_beam_modes() {
+        let mut b = brain();
+        b.set_order(Order::Walk(WalkCommand {
+            forward: 0.3,
+            left: 0.0,
+            turn: 0.0,
+        }));
+        let angles = "(HJ (n llj1) (ax 0.00))(HJ (n llj2) (ax 0.00))(HJ (n llj3) (ax 0.00))(HJ (n llj4) (ax 0.00))(HJ (n llj5) (ax 0.00))(HJ (n llj6) (ax 0.00))(HJ (n rlj1) (ax 0.00))(HJ (n rlj2) (ax 0.00))(HJ (n rlj3) (ax 0.00))(HJ (n rlj4) (ax 0.00))(HJ (n rlj5) (ax 0.00))(HJ (n rlj6) (ax 0.00))";
+        b.perceive(
+            &parse(
+                format!("(GS (unum 3) (team left) (t 0.00) (pm BeforeKickOff)){angles}").as_bytes(),
+            )
+            .unwrap(),
+        );
+        let mut out = String::new();
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Standing
+        );
+        b.perceive(&parse(b"(GS (t 1.00) (pm PlayOn))").unwrap());
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Walking
+        );
     }
 }

@@ -16,11 +16,12 @@ use std::time::Duration;
 use tracing::{debug, warn};
 
 use super::monitor::{Monitor, MonitorError};
-use crate::agent::brain::{BeamFormation, Brain};
+use crate::agent::brain::Brain;
 use crate::agent::config::ConfigError;
 use crate::agent::player::{self, PlayerConfig};
 use crate::protocol::{RobotType, Side};
 use crate::skills::stand::StandPose;
+use crate::strategy::formation::BeamFormation;
 
 /// One player to field.
 #[derive(Debug, Clone, PartialEq)]

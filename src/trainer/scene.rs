@@ -556,12 +556,8 @@ mod tests {
             assert!(g.apply_full(&mut Cursor::new(bad)).is_err(), "{bad:?}");
         }
         let deep: Vec<u8> = std::iter::once(b'(')
-            .chain(
-                std::iter::repeat(b"(nd ".iter().copied())
-                    .take(100)
-                    .flatten(),
-            )
-            .chain(std::iter::repeat(b')').take(101))
+            .chain(std::iter::repeat_n(b"(nd ".iter().copied(), 100).flatten())
+            .chain(std::iter::repeat_n(b')', 101))
             .collect();
         assert!(matches!(
             SceneGraph::new().apply_full(&mut Cursor::new(&deep)),
