@@ -8,7 +8,6 @@ mod common;
 use std::path::Path;
 use std::time::Duration;
 
-use nao3d::trainer::declaration::{Declaration, Definition};
 use nao3d::trainer::fitness::Goal;
 use nao3d::trainer::monitor::{Monitor, PlayMode, TrainerCommand};
 use nao3d::trainer::players::PlayerData;
@@ -124,9 +123,9 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
     if !live() {
         return;
     }
-    let decl = Declaration::load(&fixture("listing-3.1-declaration.xml")).unwrap();
-    let def = Definition::load(&fixture("kickoff-definition.xml")).unwrap();
-    let mut spec = TrialSpec::kickoff(&decl, &def, "nao3d", None).unwrap();
+    let decl = fixture("listing-3.1-declaration.xml");
+    let def = fixture("kickoff-definition.xml");
+    let mut spec = TrialSpec::kickoff_files(Some(&decl), "", &def, "nao3d", None).unwrap();
     spec.max_time = 3.0;
     let run = run_kickoff_trials(&spec, &brains(), 2, 1, &|_| {})
         .await
@@ -148,9 +147,9 @@ async fn a_thrown_ball_goal_is_timed_and_measured() {
     if !live() {
         return;
     }
-    let decl = Declaration::load(&fixture("thrown-ball-declaration.xml")).unwrap();
-    let def = Definition::load(&fixture("empty-definition.xml")).unwrap();
-    let spec = TrialSpec::kickoff(&decl, &def, "nao3d", None).unwrap();
+    let decl = fixture("thrown-ball-declaration.xml");
+    let def = fixture("empty-definition.xml");
+    let spec = TrialSpec::kickoff_files(Some(&decl), "", &def, "nao3d", None).unwrap();
     let run = run_kickoff_trials(&spec, &brains(), 2, 2, &|_| {})
         .await
         .expect("trials");

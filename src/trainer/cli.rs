@@ -9,7 +9,6 @@ use clap::{Args, Subcommand};
 use tracing::error;
 
 use super::bench;
-use super::declaration::{Declaration, Definition};
 use super::players::PlayerData;
 use super::referee;
 use super::report::Summary;
@@ -117,17 +116,13 @@ pub fn run_trial(args: TrialArgs) -> ExitCode {
 }
 
 fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
-    let decl = match &a.declaration {
-        Some(p) => Declaration::load(p).map_err(|e| e.to_string())?,
-        None => Declaration::parse(
-            std::path::Path::new("<built-in listing 3.1>"),
-            DEFAULT_DECLARATION,
-        )
-        .map_err(|e| e.to_string())?,
-    };
-    let def = Definition::load(&a.definition).map_err(|e| e.to_string())?;
-    let mut spec = TrialSpec::kickoff(&decl, &def, &a.team, a.opponent.as_deref())
-        .map_err(|e| format!("{}: {e}", a.definition.display()))?;
+    let mut spec = TrialSpec::kickoff_files(
+        a.declaration.as_deref(),
+        DEFAULT_DECLARATION,
+        &a.definition,
+        &a.team,
+        a.opponent.as_deref(),
+    )?;
     if let Some(t) = a.max_time {
         if !(t > 0.0 && t.is_finite()) {
             return Err("--max-time must be positive".into());

@@ -22,7 +22,12 @@ use futures_util::future::LocalBoxFuture;
 use serde::Serialize;
 use tracing::{debug, info, warn};
 
-use super::declaration::{Declaration, Definition};
+use std::path::Path;
+
+use super::declaration::{
+    check_definition, load_declaration, load_definition, parse_declaration, reward_parameters,
+    Declaration, Definition, Optimization,
+};
 use super::fitness::{kickoff_fitness, Goal, KickOffOutcome, RewardParameters};
 use super::monitor::{Foul, Monitor, MonitorError, PlayMode, Snapshot, TrainerCommand};
 use super::players::{field, BrainFactory, FieldError, Fielded, PlayerKind, PlayerSpec};
@@ -71,11 +76,14 @@ impl TrialSpec {
     /// (a command template, see [`PlayerKind::External`]) when given.
     pub fn kickoff(
         decl: &Declaration,
+        decl_path: &Path,
         def: &Definition,
+        def_path: &Path,
         our_team: &str,
         opponent: Option<&str>,
     ) -> Result<TrialSpec, String> {
-        def.check_against(decl)?;
+        check_definition(def, def_path, decl, decl_path)?;
+        let reward = reward_parameters(decl, decl_path)?;
         let first = decl
             .players
             .first()
@@ -90,7 +98,7 @@ impl TrialSpec {
             if p.team == first {
                 ours.push(PlayerSpec {
                     team: team_name(our_team),
-                    unum: p.unum,
+                    unum: p.number,
                     robot_type,
                     side: Side::Left,
                     kind: PlayerKind::Ours,
@@ -98,7 +106,7 @@ impl TrialSpec {
             } else {
                 theirs.push(PlayerSpec {
                     team: team_name(&p.team),
-                    unum: p.unum,
+                    unum: p.number,
                     robot_type,
                     side: Side::Right,
                     kind: opponent.map_or(PlayerKind::Ours, |c| PlayerKind::External(c.to_owned())),
@@ -129,16 +137,23 @@ impl TrialSpec {
                 return Err(format!("unum {} twice on one team", a.unum));
             }
         }
-        let o = &decl.optimization;
+        let o = decl.optimization.clone().unwrap_or(Optimization {
+            sync_mode: true,
+            real_time: false,
+            soccer_rules: true,
+            command: None,
+            max_time: 30.0,
+            line: 0,
+        });
         if !o.sync_mode {
             warn!("SyncMode=\"false\": trials run in sync mode anyway (they need it to be repeatable)");
         }
         ours.extend(theirs);
         Ok(TrialSpec {
             name: decl.name.clone(),
-            reward: decl.reward_parameters,
+            reward,
             players: ours,
-            command: o.command.clone(),
+            command: o.command.unwrap_or_else(|| "(kickOff Left)".to_owned()),
             max_time: o.max_time,
             server: ServerSettings {
                 sync: true,
@@ -148,8 +163,32 @@ impl TrialSpec {
             our_side: Side::Left,
             settle_updates: 25,
             join_timeout: Duration::from_secs(20),
-            parameters: def.parameters.clone(),
+            parameters: def
+                .parameters
+                .iter()
+                .map(|p| (p.name.clone(), p.values.clone()))
+                .collect(),
         })
+    }
+}
+
+impl TrialSpec {
+    /// [`TrialSpec::kickoff`] from files; without a declaration file, the
+    /// thesis's listing 3.1 (`default_declaration`).
+    pub fn kickoff_files(
+        decl_path: Option<&Path>,
+        default_declaration: &str,
+        def_path: &Path,
+        our_team: &str,
+        opponent: Option<&str>,
+    ) -> Result<TrialSpec, String> {
+        let builtin = Path::new("<built-in listing 3.1>");
+        let (decl, decl_path) = match decl_path {
+            Some(p) => (load_declaration(p)?, p),
+            None => (parse_declaration(builtin, default_declaration)?, builtin),
+        };
+        let def = load_definition(def_path)?;
+        TrialSpec::kickoff(&decl, decl_path, &def, def_path, our_team, opponent)
     }
 }
 
@@ -506,16 +545,31 @@ pub async fn run_attempts<'a, R>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
+    use crate::trainer::declaration::parse_definition;
+
+    fn seed() -> (Declaration, Definition) {
+        (
+            parse_declaration(Path::new("d.xml"), DECL).unwrap(),
+            parse_definition(Path::new("f.xml"), DEF).unwrap(),
+        )
+    }
+
+    fn kick(
+        d: &Declaration,
+        f: &Definition,
+        team: &str,
+        opponent: Option<&str>,
+    ) -> Result<TrialSpec, String> {
+        TrialSpec::kickoff(d, Path::new("d.xml"), f, Path::new("f.xml"), team, opponent)
+    }
 
     const DECL: &str = include_str!("../../tests/fixtures/trainer/listing-3.1-declaration.xml");
     const DEF: &str = include_str!("../../tests/fixtures/trainer/listing-3.2-definition.xml");
 
     #[test]
     fn the_thesis_declaration_makes_a_two_against_two_kickoff() {
-        let d = Declaration::parse(Path::new("d.xml"), DECL).unwrap();
-        let f = Definition::parse(Path::new("f.xml"), DEF).unwrap();
-        let s = TrialSpec::kickoff(&d, &f, "nao3d", None).unwrap();
+        let (d, f) = seed();
+        let s = kick(&d, &f, "nao3d", None).unwrap();
         assert_eq!(s.players.len(), 4);
         assert_eq!((s.players[0].unum, s.players[0].robot_type.id()), (11, 4));
         assert_eq!(s.players[0].side, Side::Left);
@@ -525,7 +579,7 @@ mod tests {
         assert_eq!(s.players[2].kind, PlayerKind::Ours);
         assert_eq!(s.command, "(kickOff Left)");
         assert!(s.server.sync && !s.server.real_time);
-        let s = TrialSpec::kickoff(&d, &f, "nao3d", Some("peer {port} {unum}")).unwrap();
+        let s = kick(&d, &f, "nao3d", Some("peer {port} {unum}")).unwrap();
         assert_eq!(
             s.players[3].kind,
             PlayerKind::External("peer {port} {unum}".into())
@@ -535,16 +589,13 @@ mod tests {
 
     #[test]
     fn bad_player_lists_are_refused() {
-        let d = Declaration::parse(Path::new("d.xml"), DECL).unwrap();
-        let f = Definition::parse(Path::new("f.xml"), DEF).unwrap();
+        let (d, f) = seed();
         let mut d2 = d.clone();
-        d2.players[1].unum = 11;
-        assert!(TrialSpec::kickoff(&d2, &f, "nao3d", None)
-            .unwrap_err()
-            .contains("twice"));
+        d2.players[1].number = 11;
+        assert!(kick(&d2, &f, "nao3d", None).unwrap_err().contains("twice"));
         let mut d3 = d.clone();
         d3.players[3].team = "Third".into();
-        assert!(TrialSpec::kickoff(&d3, &f, "nao3d", None).is_err());
-        assert!(TrialSpec::kickoff(&d, &f, "MagmaOffenburg", None).is_err());
+        assert!(kick(&d3, &f, "nao3d", None).is_err());
+        assert!(kick(&d, &f, "MagmaOffenburg", None).is_err());
     }
 }
