@@ -52,7 +52,10 @@ pub struct TrialSpec {
     pub settle_updates: u32,
     /// Wall time one player may take to appear on the field.
     pub join_timeout: Duration,
-    /// The definition's values, for the players' setplay.
+    /// The definition's values, for the players' setplay. Not used yet:
+    /// the players' brains do not run the setplay executor, so today every
+    /// parameter set plays the same (beam to the formation, hold the stance);
+    /// the [`BrainFactory`] is where the definition goes in once they do.
     pub parameters: Vec<(String, Vec<f64>)>,
 }
 
@@ -145,6 +148,9 @@ impl TrialSpec {
             max_time: 30.0,
             line: 0,
         });
+        if !o.soccer_rules {
+            warn!("SoccerRules=\"false\": rcssserver3d always applies its rules; trials run with them");
+        }
         if !o.sync_mode {
             warn!("SyncMode=\"false\": trials run in sync mode anyway (they need it to be repeatable)");
         }
