@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::skills::joint_control::{JointControlGains, JointController};
 use crate::skills::stand::StandPose;
-use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
+use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
 use crate::strategy::formation::BeamFormation;
 use crate::strategy::{Decision, Order, Strategy};
 use crate::world::{World, WorldConfig};
@@ -18,7 +18,6 @@ use crate::world::{World, WorldConfig};
 /// One player's state and decisions.
 pub struct Brain {
     robot_type: RobotType,
-    requested_unum: u8,
     unum: Option<u8>,
     side: Option<Side>,
     play_mode: String,
@@ -33,6 +32,8 @@ pub struct Brain {
     scripted: Option<Order>,
     orders: Option<tokio::sync::watch::Receiver<Order>>,
     world: World,
+    /// The heading a [`Order::WalkStraight`] holds, team frame, rad.
+    held_heading: Option<f64>,
 }
 
 impl Brain {
@@ -49,7 +50,6 @@ impl Brain {
         );
         Brain {
             robot_type,
-            requested_unum: unum,
             unum: None,
             side: None,
             play_mode: String::new(),
@@ -68,19 +68,20 @@ impl Brain {
                 unum: Some(unum),
                 side: None,
             }),
+            held_heading: None,
         }
     }
 
     /// Names our team, so that the world model tells teammates from
     /// opponents (and recognises the agent's own limbs in view).
     pub fn with_team(mut self, team: &str) -> Brain {
-        self.world = World::new(WorldConfig {
-            robot_type: Some(self.robot_type),
-            team_name: Some(team.to_owned()),
-            unum: Some(self.requested_unum),
-            side: None,
-        });
+        self.set_team_name(team);
         self
+    }
+
+    /// Our team name, so that the world tells teammates from opponents.
+    pub fn set_team_name(&mut self, name: &str) {
+        self.world.game.team_name = Some(name.to_owned());
     }
 
     /// What the player knows.
@@ -152,6 +153,23 @@ impl Brain {
         }
     }
 
+    /// The command with a turn that holds the heading the torso had when
+    /// the straight walk began (proportional, within the walk's limits).
+    fn hold_heading(&mut self, c: WalkCommand) -> WalkCommand {
+        /// Turn rate per radian of heading error, 1/s.
+        const HEADING_GAIN: f64 = 1.5;
+        let Some(now) = self.world.torso_heading() else {
+            return WalkCommand { turn: 0.0, ..c };
+        };
+        let held = *self.held_heading.get_or_insert(now);
+        let error = (held - now + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        WalkCommand {
+            turn: HEADING_GAIN * error,
+            ..c
+        }
+    }
+
     fn beam_allowed(&self) -> bool {
         self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
@@ -167,8 +185,14 @@ impl Brain {
         let Decision { order, beam, say } = decision;
         let request = match order {
             Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
+            Order::WalkStraight(c) if !self.beam_allowed() => {
+                WalkRequest::Walk(self.hold_heading(c))
+            }
             _ => WalkRequest::Stand,
         };
+        if !matches!(order, Order::WalkStraight(_)) || self.beam_allowed() {
+            self.held_heading = None;
+        }
         let walk = self.walk.step(request, self.gyro);
         self.action.joint_speeds = self
             .controller
@@ -186,7 +210,6 @@ impl Brain {
 mod tests {
     use super::*;
     use crate::protocol::parse;
-    use crate::skills::walk::WalkCommand;
 
     fn brain() -> Brain {
         Brain::new(

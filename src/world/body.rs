@@ -79,7 +79,11 @@ impl OrientationFilter {
             }
         }
         let dq = UnitQuaternion::from_scaled_axis(w * dt);
-        self.q = UnitQuaternion::new_normalize(*(self.q * dq).quaternion());
+        let q = UnitQuaternion::new_normalize(*(self.q * dq).quaternion());
+        // A NaN would stay forever; keep the last good orientation instead.
+        if q.coords.iter().all(|v| v.is_finite()) {
+            self.q = q;
+        }
     }
 
     /// World up in the torso frame.
@@ -186,7 +190,13 @@ impl Body {
             FootSensor::LeftToe,
             FootSensor::RightToe,
         ] {
-            self.feet[s.index()] = match p.foot_pressure[s.index()] {
+            let fp = p.foot_pressure[s.index()].filter(|fp| {
+                fp.center
+                    .iter()
+                    .chain(fp.force.iter())
+                    .all(|v| v.is_finite())
+            });
+            self.feet[s.index()] = match fp {
                 Some(fp) => FootContact {
                     in_contact: true,
                     center: from_rsg(fp.center.x, fp.center.y, fp.center.z),
@@ -223,19 +233,23 @@ impl Body {
         } else {
             self.head_height < FALLEN_HEAD_HEIGHT - margin
         };
-        self.fall_state = if !self.fallen {
-            FallState::Upright
+        self.fall_state = self.fall_direction(self.fallen);
+    }
+
+    /// `Upright` unless `fallen`; else which way the torso lies: its forward
+    /// axis pointing down is on the belly, up on the back, level on a side.
+    pub fn fall_direction(&self, fallen: bool) -> FallState {
+        if !fallen {
+            return FallState::Upright;
+        }
+        let fwd_z = self.orientation.q.transform_vector(&Vector3::x()).z;
+        if fwd_z < -0.5 {
+            FallState::FallenFront
+        } else if fwd_z > 0.5 {
+            FallState::FallenBack
         } else {
-            // Torso forward axis in the world: pointing down = on the belly.
-            let fwd_z = self.orientation.q.transform_vector(&Vector3::x()).z;
-            if fwd_z < -0.5 {
-                FallState::FallenFront
-            } else if fwd_z > 0.5 {
-                FallState::FallenBack
-            } else {
-                FallState::FallenSide
-            }
-        };
+            FallState::FallenSide
+        }
     }
 
     /// The camera pose in the torso frame.

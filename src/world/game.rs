@@ -100,18 +100,45 @@ impl PlayMode {
     }
 }
 
+/// A short string kept inline (team names are at most 15 characters and
+/// `say` messages at most 20, protocol.md §7), so hearing allocates nothing
+/// in the usual case; longer text spills to the heap.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ShortText(SmallVec<[u8; 24]>);
+
+impl ShortText {
+    pub fn new(s: &str) -> ShortText {
+        ShortText(SmallVec::from_slice(s.as_bytes()))
+    }
+
+    pub fn as_str(&self) -> &str {
+        // Built from a &str only, so always UTF-8.
+        std::str::from_utf8(&self.0).unwrap_or("")
+    }
+}
+
 /// A heard message, owned (the perception's strings borrow the message).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeardMessage {
-    pub team: String,
+    pub team: ShortText,
     /// Game time of the message, s.
     pub time: f64,
     /// `None` when this agent said it; else the bearing to the speaker in
     /// the team frame, radians.
     pub direction: Option<f64>,
-    pub message: String,
+    pub message: ShortText,
     /// Whether the speaker is on our team (when our name is known).
     pub ours: Option<bool>,
+}
+
+trait NoneOrZero {
+    fn is_none_or_zero(&self) -> bool;
+}
+
+impl NoneOrZero for Option<f64> {
+    fn is_none_or_zero(&self) -> bool {
+        self.is_none_or(|t| t == 0.0)
+    }
 }
 
 /// The game as the team sees it.
@@ -119,6 +146,8 @@ pub struct HeardMessage {
 pub struct Game {
     /// Known from the first GS after init (or configuration).
     pub side: Option<Side>,
+    /// Whether a GS has named our side or unum: the agent is in the game.
+    pub joined: bool,
     pub unum: Option<u8>,
     pub team_name: Option<String>,
     /// The server's absolute play-mode name.
@@ -133,6 +162,7 @@ pub struct Game {
 impl Game {
     pub fn update(&mut self, gs: Option<&GameStateInfo>, heard: &[Heard]) {
         if let Some(gs) = gs {
+            self.joined |= gs.side.is_some() || gs.unum.is_some();
             self.side = gs.side.or(self.side);
             self.unum = gs.unum.or(self.unum);
             if let Some(pm) = gs.play_mode {
@@ -152,13 +182,13 @@ impl Game {
                 self.team_name = Some(h.team.to_string());
             }
             self.heard.push(HeardMessage {
-                team: h.team.to_string(),
+                team: ShortText::new(h.team),
                 time: h.time,
                 direction: match h.from {
                     HeardFrom::Myself => None,
                     HeardFrom::Direction(d) => Some(d),
                 },
-                message: h.message.to_string(),
+                message: ShortText::new(h.message),
                 ours: self.team_name.as_deref().map(|t| t == h.team),
             });
         }
@@ -167,6 +197,21 @@ impl Game {
     /// The side, left until the server says otherwise.
     pub fn side_or_left(&self) -> Side {
         self.side.unwrap_or(Side::Left)
+    }
+
+    /// The frame the server's vision and training truth use now: before
+    /// the init has taken (game not started, no GS with our side or unum
+    /// yet) the agent belongs to no team and sees the global (left) frame,
+    /// whatever side it is configured for.
+    pub fn frame_side(&self) -> Side {
+        let before_init = !self.joined
+            && self.game_time.is_none_or_zero()
+            && matches!(self.server_play_mode.as_str(), "" | "BeforeKickOff");
+        if before_init {
+            Side::Left
+        } else {
+            self.side_or_left()
+        }
     }
 
     pub fn play_mode(&self) -> Option<PlayMode> {
@@ -220,6 +265,40 @@ mod tests {
     }
 
     #[test]
+    fn global_frame_until_the_init_takes() {
+        let mut g = Game {
+            side: Some(Side::Right),
+            ..Game::default()
+        };
+        let before = GameStateInfo {
+            game_time: Some(0.0),
+            play_mode: Some("BeforeKickOff"),
+            ..Default::default()
+        };
+        g.update(Some(&before), &[]);
+        assert_eq!(g.frame_side(), Side::Left);
+        let joined = GameStateInfo {
+            unum: Some(1),
+            side: Some(Side::Right),
+            ..before
+        };
+        g.update(Some(&joined), &[]);
+        assert_eq!(g.frame_side(), Side::Right);
+        // Mid-game (a tapped recording), the configured side holds.
+        let mut tap = Game {
+            side: Some(Side::Right),
+            ..Game::default()
+        };
+        let play = GameStateInfo {
+            game_time: Some(250.0),
+            play_mode: Some("PlayOn"),
+            ..Default::default()
+        };
+        tap.update(Some(&play), &[]);
+        assert_eq!(tap.frame_side(), Side::Right);
+    }
+
+    #[test]
     fn score_and_heard() {
         let mut g = Game::default();
         let gs = GameStateInfo {
@@ -241,5 +320,7 @@ mod tests {
         assert_eq!(g.team_name.as_deref(), Some("Away"));
         assert_eq!(g.heard[0].direction, None);
         assert_eq!(g.heard[0].ours, Some(true));
+        assert_eq!(g.heard[0].message.as_str(), "hi");
+        assert_eq!(g.heard[0].team.as_str(), "Away");
     }
 }

@@ -142,7 +142,7 @@ impl Observations {
     pub fn from_vision(v: &Vision, side: Side) -> Observations {
         let mut o = Observations::default();
         for l in Landmark::ALL {
-            if let Some(p) = v.landmark(l).filter(|p| polar_ok(p)) {
+            if let Some(p) = v.landmark(l).filter(polar_ok) {
                 o.landmarks.push(SeenLandmark {
                     landmark: l,
                     point: SeenPoint::new(&p),
@@ -167,8 +167,11 @@ impl Observations {
     }
 }
 
-fn polar_ok(p: &Polar) -> bool {
-    p.distance.is_finite() && p.azimuth.is_finite() && p.elevation.is_finite() && p.distance > 0.05
+/// Whether a seen point is usable: finite, and nearer than anything on the
+/// field could be (the diagonal is 36 m; the server drops points nearer than
+/// 0.1 m).
+pub fn polar_ok(p: &Polar) -> bool {
+    p.azimuth.is_finite() && p.elevation.is_finite() && p.distance > 0.05 && p.distance < 100.0
 }
 
 /// A Gaussian belief on the camera pose in information form: rotation
@@ -193,8 +196,9 @@ pub struct Solution {
     pub inliers: usize,
     /// Landmarks that miss their place by more than [`BAD_LANDMARK`] sigmas.
     pub bad_landmarks: usize,
-    /// Line segments matched to a model line.
+    /// Line segments matched to a model line, of `lines` in view.
     pub matched_lines: usize,
+    pub lines: usize,
 }
 
 impl Solution {
@@ -450,10 +454,10 @@ pub fn solve(
         let d = h.cholesky()?.solve(&(-nrm.g));
         pose = apply(&pose, &d);
         let moved = Vector3::new(d[3], d[4], d[5]).norm() + Vector3::new(d[0], d[1], d[2]).norm();
-        reassociate = it == 0 && moved > 0.02;
+        reassociate = it < 3 && moved > 0.02;
         // The last step's normal equations stand for the solution's
-        // information and cost once the step is this small (0.1 mm, 0.006 deg).
-        if moved < 1e-4 {
+        // information and cost once the step is this small (0.5 mm, 0.03 deg).
+        if moved < 5e-4 {
             break;
         }
     }
@@ -466,6 +470,7 @@ pub fn solve(
         inliers: nrm.inliers,
         bad_landmarks: nrm.bad_landmarks,
         matched_lines,
+        lines: obs.lines.len(),
     })
 }
 
@@ -478,7 +483,9 @@ pub fn init_from_landmarks(obs: &Observations, rot_guess: &Matrix3<f64>) -> Opti
     let mut sw = 0.0;
     let mut cv = Vector3::zeros();
     let mut cw = Vector3::zeros();
-    let v: SmallVec<[(Vector3<f64>, Vector3<f64>, f64); 8]> = obs
+    // (seen point levelled by the guess, known point, weight)
+    type Pair = (Vector3<f64>, Vector3<f64>, f64);
+    let v: SmallVec<[Pair; 8]> = obs
         .landmarks
         .iter()
         .map(|l| {
@@ -617,6 +624,13 @@ pub struct Localizer {
     pub noise: ProcessNoise,
     /// Count of resets from landmarks (start, beams, recoveries).
     pub resets: u32,
+    /// How far the last accepted vision solve moved the camera from its
+    /// prediction (gyro + leg odometry), m and rad: the odometry's error over
+    /// one vision period, a health figure.
+    pub innovation: Option<(f64, f64)>,
+    /// Vision messages with something in view whose solve was rejected, in
+    /// a row.
+    pub rejects: u32,
 }
 
 impl Default for Localizer {
@@ -631,6 +645,8 @@ impl Default for Localizer {
             last_fix_time: None,
             noise: ProcessNoise::default(),
             resets: 0,
+            innovation: None,
+            rejects: 0,
         }
     }
 }
@@ -664,6 +680,18 @@ impl Localizer {
             rot: torso_rot * camera_in_torso.rot,
             pos: self.torso_pos + torso_rot * camera_in_torso.pos,
         };
+        // Whatever went wrong upstream, never carry a NaN forward.
+        if !self
+            .camera
+            .pos
+            .iter()
+            .chain(self.camera.rot.iter())
+            .all(|v| v.is_finite())
+        {
+            self.valid = false;
+            self.torso_pos = Vector3::zeros();
+            self.camera = Pose::IDENTITY;
+        }
         if !self.valid {
             return;
         }
@@ -727,6 +755,9 @@ impl Localizer {
         if doubtful {
             tracing::trace!(
                 cost = best.map(|s| s.normalized_cost()),
+                bad = best.map(|s| s.bad_landmarks),
+                ?now,
+                rejects = self.rejects,
                 "tracked solve doubtful"
             );
             let mut ups: SmallVec<[Vector3<f64>; 4]> = SmallVec::new();
@@ -735,7 +766,14 @@ impl Localizer {
             if let Some(u) = ground_plane_up(obs) {
                 ups.push(u);
             }
-            if let Some(fresh) = fresh_solve(obs, &ups, self.valid) {
+            if let Some(u) = landmarks_up(obs) {
+                ups.push(u);
+            }
+            // A single landmark with three lines in view may start the pose,
+            // and restart a tracked one once tracking has failed twice in a
+            // row (a move nobody told us of).
+            let single = (!self.valid || self.rejects >= 2).then_some(3);
+            if let Some(fresh) = fresh_solve(obs, &ups, single) {
                 if best.is_none_or(|b| fresh.normalized_cost() < b.normalized_cost()) {
                     if self.valid {
                         tracing::debug!(cost = fresh.normalized_cost(), "localization reset");
@@ -745,7 +783,23 @@ impl Localizer {
                 }
             }
         }
-        let sol = best.filter(|s| s.rows > 0 && s.consistent(ACCEPT_COST))?;
+        let finite = |s: &Solution| {
+            s.pose.pos.iter().all(|v| v.is_finite()) && s.pose.rot.iter().all(|v| v.is_finite())
+        };
+        let Some(sol) = best.filter(|s| s.rows > 0 && finite(s) && s.consistent(ACCEPT_COST))
+        else {
+            if obs.marks() >= 2 {
+                self.rejects = self.rejects.saturating_add(1);
+            }
+            return None;
+        };
+        self.rejects = 0;
+        self.innovation = self.valid.then(|| {
+            (
+                (sol.pose.pos - self.camera.pos).norm(),
+                rotation_log(&(sol.pose.rot * self.camera.rot.transpose())).norm(),
+            )
+        });
         self.camera = sol.pose;
         // Cap the information so that the belief can follow motion.
         self.info = cap_info(&sol.info, 0.002, 0.1f64.to_radians());
@@ -760,9 +814,14 @@ impl Localizer {
 }
 
 impl Solution {
-    /// No landmark far off, and the mean residual under `max_cost`.
+    /// No landmark far off, nearly every line on a model line (a wrong pose
+    /// can fit one landmark by turning, and drop the lines it cannot match),
+    /// and the mean residual under `max_cost`.
     pub fn consistent(&self, max_cost: f64) -> bool {
-        self.bad_landmarks == 0 && self.normalized_cost() < max_cost
+        let unmatched = self.lines - self.matched_lines;
+        self.bad_landmarks == 0
+            && unmatched <= (self.lines / 4).max(1)
+            && self.normalized_cost() < max_cost
     }
 }
 
@@ -808,11 +867,45 @@ pub fn ground_plane_up(obs: &Observations) -> Option<Vector3<f64>> {
     Some(n.normalize())
 }
 
+/// The world's up direction in the camera frame from three or more
+/// landmarks alone: the rotation of the least-squares rigid fit (Kabsch) of
+/// the seen points onto the known ones. Coarse (the points are far and span
+/// only 0.8 m in height), but independent of the IMU and of the lines.
+pub fn landmarks_up(obs: &Observations) -> Option<Vector3<f64>> {
+    if obs.landmarks.len() < 3 {
+        return None;
+    }
+    let n = obs.landmarks.len() as f64;
+    let cc: Vector3<f64> = obs
+        .landmarks
+        .iter()
+        .map(|l| l.point.cam)
+        .sum::<Vector3<f64>>()
+        / n;
+    let cw: Vector3<f64> = obs.landmarks.iter().map(|l| l.world).sum::<Vector3<f64>>() / n;
+    let mut h = Matrix3::zeros();
+    for l in &obs.landmarks {
+        h += (l.point.cam - cc) * (l.world - cw).transpose();
+    }
+    let svd = h.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let v = v_t.transpose();
+    let d = (v * u.transpose()).determinant().signum();
+    let r = v * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * u.transpose();
+    let up = r.transpose() * Vector3::z();
+    up.iter().all(|x| x.is_finite()).then_some(up)
+}
+
 /// A solve that trusts neither the tracked heading nor position: for each
 /// guess of the up direction (camera frame), heading and position from two
-/// or more landmarks (or, with `allow_single` false only then, one landmark
-/// and lines), refined by the full solve; the most consistent one wins.
-fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Option<Solution> {
+/// or more landmarks (or, when `single` gives the lines it needs, one
+/// landmark and that many lines), refined by the full solve; the most
+/// consistent one wins.
+fn fresh_solve(
+    obs: &Observations,
+    ups: &[Vector3<f64>],
+    single: Option<usize>,
+) -> Option<Solution> {
     let tilt = prior_info(0.15, f64::INFINITY, Vector3::repeat(f64::INFINITY));
     let run = |init: Pose| {
         let prior = PosePrior {
@@ -836,11 +929,13 @@ fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Opti
             if let Some(s) = init_from_landmarks(obs, &rot_guess).and_then(run) {
                 consider(s);
             }
-        } else if obs.landmarks.len() == 1 && obs.lines.len() >= 3 && !tracking {
+        } else if let Some(min_lines) =
+            single.filter(|&m| obs.landmarks.len() == 1 && obs.lines.len() >= m)
+        {
             let mut sols: SmallVec<[Solution; 4]> = init_from_one_landmark(obs, &rot_guess)
                 .into_iter()
                 .filter_map(run)
-                .filter(|s| s.matched_lines >= 3)
+                .filter(|s| s.matched_lines >= min_lines)
                 .collect();
             sols.sort_by(|a, b| a.normalized_cost().total_cmp(&b.normalized_cost()));
             // Only an unambiguous winner: a runner-up elsewhere that fits
@@ -850,6 +945,13 @@ fn fresh_solve(obs: &Observations, ups: &[Vector3<f64>], tracking: bool) -> Opti
                     (s.pose.pos - first.pose.pos).norm() > 0.5
                         && s.normalized_cost() < first.normalized_cost() * 3.0 + 1.0
                 });
+                tracing::trace!(
+                    cost = first.normalized_cost(),
+                    rival,
+                    n = sols.len(),
+                    lines = first.matched_lines,
+                    "one-landmark start"
+                );
                 if !rival && first.normalized_cost() < 2.0 {
                     consider(first);
                 }
@@ -986,6 +1088,9 @@ mod tests {
         let best = starts
             .iter()
             .filter_map(|p| solve(&obs, *p, None, 10))
+            // A start that leaves lines unmatched has fewer residuals, not
+            // a better fit: compare only starts that explain every line.
+            .filter(|s| s.matched_lines == obs.lines.len())
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .unwrap();
         assert!(
@@ -993,6 +1098,17 @@ mod tests {
             "{:?}",
             best.pose.pos
         );
+    }
+
+    #[test]
+    fn landmarks_alone_give_the_up_direction() {
+        let truth = test_pose();
+        let obs = observations(&truth, Side::Left);
+        let up = landmarks_up(&obs).unwrap();
+        let expect = truth.rot.transpose() * Vector3::z();
+        assert!((up - expect).norm() < 1e-6, "{up:?} {expect:?}");
+        let plane = ground_plane_up(&obs).unwrap();
+        assert!((plane - expect).norm() < 1e-6, "{plane:?}");
     }
 
     #[test]

@@ -34,7 +34,7 @@ use self::kinematics::Pose;
 use self::localization::{heading, Localizer, Observations};
 use self::players::Players;
 use self::robot_model::{Body as BodyId, RobotModel};
-use crate::protocol::{Perception, RobotType, Side};
+use crate::protocol::{JointId, Perception, RobotType, Side};
 
 /// Torso centre height right after a beam or init, m (protocol.md §3).
 pub const BEAM_TORSO_HEIGHT: f64 = 0.4;
@@ -72,6 +72,11 @@ pub struct World {
     pub fallen: bool,
     /// A beam the agent sent: (x, y, heading rad, messages until it shows).
     pending_beam: Option<(f64, f64, f64, u8)>,
+    /// The team frame the estimates are in (see [`Game::frame_side`]).
+    frame: Side,
+    /// Whether the robot type was given (else it is guessed: type 4 shows
+    /// toe joints, the others read as type 0).
+    type_known: bool,
 }
 
 impl World {
@@ -104,6 +109,8 @@ impl World {
             head_height,
             fallen: false,
             pending_beam: None,
+            frame: Side::Left,
+            type_known: config.robot_type.is_some(),
         }
     }
 
@@ -129,6 +136,13 @@ impl World {
             self.time = p.time;
         }
         self.game.update(p.game_state.as_ref(), &p.heard);
+        if !self.type_known && p.joints[JointId::LeftToePitch].is_some() {
+            if let Some(t4) = RobotType::new(4) {
+                tracing::info!("toe joints reported: robot type 4");
+                self.body = Body::new(RobotModel::new(t4));
+                self.type_known = true;
+            }
+        }
         self.body.update(p);
         self.predict_pose();
         if let Some((x, y, yaw, n)) = self.pending_beam {
@@ -151,7 +165,10 @@ impl World {
         self.had_vision = p.vision.is_some();
         let mut vision_height = None;
         if let Some(v) = &p.vision {
-            let side = self.game.side_or_left();
+            let side = self.game.frame_side();
+            if side != self.frame {
+                self.change_frame(side);
+            }
             let obs = Observations::from_vision(v, side);
             self.marks = obs.marks();
             let cam_t = *self.body.camera_in_torso();
@@ -175,17 +192,13 @@ impl World {
             }
             if self.localizer.valid {
                 let camera = self.localizer.camera;
-                if let Some(b) = v
-                    .ball
-                    .filter(|b| b.distance.is_finite() && b.distance > 0.0)
-                {
+                if let Some(b) = v.ball.filter(localization::polar_ok) {
                     self.observe_ball(&camera, &b);
                 }
                 let now = self.time.unwrap_or(0.0);
                 let unum = self.game.unum;
-                let team = self.game.team_name.clone();
-                self.players
-                    .observe(&v.players, &camera, team.as_deref(), unum, now);
+                let team = self.game.team_name.as_deref();
+                self.players.observe(&v.players, &camera, team, unum, now);
             }
         }
         self.head_height = vision_height.unwrap_or(self.body.head_height);
@@ -195,6 +208,22 @@ impl World {
         } else {
             self.head_height < FALLEN_HEAD_HEIGHT - margin
         };
+    }
+
+    /// The server's frame turned by 180 degrees (the agent joined the right
+    /// team): turn the pose estimates with it, forget ball and players.
+    fn change_frame(&mut self, side: Side) {
+        self.frame = side;
+        let half = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI);
+        let q = half * self.body.orientation.q;
+        self.body.correct_orientation(&q, 1.0);
+        let r = *half.to_rotation_matrix().matrix();
+        let loc = &mut self.localizer;
+        loc.camera = Pose::new(r * loc.camera.rot, r * loc.camera.pos);
+        loc.torso_pos = r * loc.torso_pos;
+        self.last_torso_rot = self.body.orientation.rotation();
+        self.ball = Ball::default();
+        self.players = Players::default();
     }
 
     /// Leg odometry and IMU: carries the torso pose one cycle.
@@ -237,6 +266,11 @@ impl World {
         );
     }
 
+    /// Upright, or which way the robot lies, agreeing with [`World::fallen`].
+    pub fn fall_state(&self) -> self::body::FallState {
+        self.body.fall_direction(self.fallen)
+    }
+
     /// The camera's position in the team frame, when known.
     pub fn camera_position(&self) -> Option<Vector3<f64>> {
         self.localizer.valid.then_some(self.localizer.camera.pos)
@@ -259,5 +293,108 @@ impl World {
         self.localizer
             .valid
             .then(|| heading(&self.body.orientation.rotation()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::{parse, FootPressure, Polar, SeenLine, Vision};
+    use proptest::prelude::*;
+
+    fn polar() -> impl Strategy<Value = Polar> {
+        let num = prop_oneof![
+            -100.0..100.0f64,
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(0.0),
+            Just(1e300)
+        ];
+        (num.clone(), num.clone(), num).prop_map(|(d, a, e)| Polar {
+            distance: d,
+            azimuth: a,
+            elevation: e,
+        })
+    }
+
+    #[test]
+    fn toe_joints_make_an_unknown_robot_type_4() {
+        let text = include_str!("../../tests/fixtures/scan_5_t4/server.sexp");
+        let mut w = World::new(WorldConfig::default());
+        assert_eq!(w.body.model.robot_type.id(), 0);
+        for line in text.lines().take(5) {
+            if let Ok(p) = parse(line.as_bytes()) {
+                w.update(&p);
+            }
+        }
+        assert_eq!(w.body.model.robot_type.id(), 4);
+        // A given type is kept.
+        let mut w = World::new(WorldConfig {
+            robot_type: RobotType::new(2),
+            ..WorldConfig::default()
+        });
+        for line in text.lines().take(5) {
+            if let Ok(p) = parse(line.as_bytes()) {
+                w.update(&p);
+            }
+        }
+        assert_eq!(w.body.model.robot_type.id(), 2);
+    }
+
+    proptest! {
+        // Each case replays 30 messages first: 64 cases keep debug test
+        // runs short.
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Any numbers the parser could hand over (NaN, inf, nonsense)
+        /// leave the world without a panic and without NaN outputs.
+        #[test]
+        fn garbage_never_panics_or_poisons(
+            marks in proptest::collection::vec(polar(), 0..12),
+            ball in proptest::option::of(polar()),
+            gyro in proptest::array::uniform3(-1e4..1e4f64),
+            acc in proptest::array::uniform3(-1e4..1e4f64),
+            angle in -10.0..10.0f64,
+            force in prop_oneof![-1e3..1e3f64, Just(f64::NAN)],
+            time in prop_oneof![0.0..1e4f64, Just(f64::NAN)],
+        ) {
+            let text = include_str!("../../tests/fixtures/scan_1_t0/server.sexp");
+            let mut w = World::new(WorldConfig::default());
+            for line in text.lines().take(30) {
+                if let Ok(p) = parse(line.as_bytes()) {
+                    w.update(&p);
+                }
+            }
+            let mut v = Vision { ball, ..Default::default() };
+            for (k, m) in marks.iter().enumerate() {
+                if k < 8 {
+                    v.landmarks[k] = Some(*m);
+                } else {
+                    v.lines.push(SeenLine { start: *m, end: marks[0] });
+                }
+            }
+            let mut p = Perception {
+                time: Some(time),
+                gyro: Some(Vector3::from(gyro)),
+                accelerometer: Some(Vector3::from(acc)),
+                vision: Some(v),
+                ..Default::default()
+            };
+            p.joints[JointId::HeadYaw] = Some(angle);
+            p.foot_pressure[0] = Some(FootPressure {
+                center: Vector3::zeros(),
+                force: Vector3::new(0.0, 0.0, force),
+            });
+            for _ in 0..3 {
+                w.update(&p);
+            }
+            if let Some(c) = w.camera_position() {
+                prop_assert!(c.iter().all(|v| v.is_finite()));
+            }
+            if let Some(b) = w.ball.position() {
+                prop_assert!(b.iter().all(|v| v.is_finite()), "{:?}", b);
+            }
+            prop_assert!(w.head_height.is_finite());
+        }
     }
 }
