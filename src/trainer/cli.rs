@@ -9,7 +9,6 @@ use clap::{Args, Subcommand};
 use tracing::error;
 
 use super::bench;
-use super::declaration::{Declaration, Definition};
 use super::players::PlayerData;
 use super::referee;
 use super::report::Summary;
@@ -62,6 +61,10 @@ pub struct KickoffArgs {
     /// Override the declaration's MaxTime (game seconds).
     #[arg(long)]
     pub max_time: Option<f64>,
+    /// Seconds between monitor updates (the server's $monitorStep, 0.04 by
+    /// default): larger is cheaper, but samples the ball height h coarser.
+    #[arg(long)]
+    pub monitor_step: Option<f64>,
 }
 
 /// Options every trainer command shares.
@@ -113,17 +116,13 @@ pub fn run_trial(args: TrialArgs) -> ExitCode {
 }
 
 fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
-    let decl = match &a.declaration {
-        Some(p) => Declaration::load(p).map_err(|e| e.to_string())?,
-        None => Declaration::parse(
-            std::path::Path::new("<built-in listing 3.1>"),
-            DEFAULT_DECLARATION,
-        )
-        .map_err(|e| e.to_string())?,
-    };
-    let def = Definition::load(&a.definition).map_err(|e| e.to_string())?;
-    let mut spec = TrialSpec::kickoff(&decl, &def, &a.team, a.opponent.as_deref())
-        .map_err(|e| format!("{}: {e}", a.definition.display()))?;
+    let mut spec = TrialSpec::kickoff_files(
+        a.declaration.as_deref(),
+        DEFAULT_DECLARATION,
+        &a.definition,
+        &a.team,
+        a.opponent.as_deref(),
+    )?;
     if let Some(t) = a.max_time {
         if !(t > 0.0 && t.is_finite()) {
             return Err("--max-time must be positive".into());
@@ -131,6 +130,14 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         spec.max_time = t;
     }
     spec.server.binary = a.common.server_binary.clone();
+    if let Some(step) = a.monitor_step {
+        if !(0.02..=1.0).contains(&step) {
+            return Err("--monitor-step must be within 0.02..1 s".into());
+        }
+        spec.server.monitor_step = Some(step);
+        // the settle wait counts updates: keep it at about 1 s of game time
+        spec.settle_updates = (1.0 / step).ceil() as u32;
+    }
     Ok(spec)
 }
 
