@@ -10,6 +10,7 @@ use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
 use nao3d::skills::joint_control::JointControlGains;
+use nao3d::skills::kick::{KickKind, KickOrder, KickParameterSet};
 use nao3d::skills::stand::StandPose;
 use nao3d::skills::walk::{WalkCommand, WalkParameterSet};
 use nao3d::strategy::formation::BeamFormation;
@@ -53,6 +54,12 @@ enum Command {
         /// m/s, deg/s.
         #[arg(long, value_name = "FWD,LEFT,TURN", value_parser = parse_walk_command)]
         scripted_walk: Option<WalkCommand>,
+        /// Skill testing: approach the ball and kick it whenever beaming is
+        /// not allowed: "long" or "pass:DIST" (m), optionally "@DEG" for
+        /// the direction in the team frame (default 0, toward the
+        /// opponent goal), e.g. "pass:5@45".
+        #[arg(long, value_name = "long|pass:DIST[@DEG]", value_parser = parse_kick_order, conflicts_with = "scripted_walk")]
+        scripted_kick: Option<KickOrder>,
         /// Folder with the data files (params/, formations/, motions/).
         #[arg(long, default_value = ".")]
         data: PathBuf,
@@ -86,6 +93,34 @@ fn parse_walk_command(text: &str) -> Result<WalkCommand, String> {
     }
 }
 
+fn parse_kick_order(text: &str) -> Result<KickOrder, String> {
+    let (kind, deg) = match text.split_once('@') {
+        Some((k, d)) => (
+            k,
+            d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?,
+        ),
+        None => (text, 0.0),
+    };
+    let kind = match kind.trim().split_once(':') {
+        None if kind.trim() == "long" => KickKind::Long,
+        Some(("pass", d)) => {
+            let distance = d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?;
+            if !(distance.is_finite() && distance > 0.0) {
+                return Err("pass distance: a positive number of metres".to_owned());
+            }
+            KickKind::Pass { distance }
+        }
+        _ => return Err("expected long or pass:DIST, then optionally @DEG".to_owned()),
+    };
+    if !deg.is_finite() {
+        return Err("direction: a finite number of degrees".to_owned());
+    }
+    Ok(KickOrder {
+        kind,
+        direction: deg.to_radians(),
+    })
+}
+
 fn init_logging() {
     use tracing_subscriber::EnvFilter;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
@@ -117,6 +152,7 @@ fn main() -> ExitCode {
             sync,
             data,
             scripted_walk,
+            scripted_kick,
         } => {
             if !valid_team_name(&team) {
                 error!("--team {team:?}: use 1-15 letters, digits, '_' or '-'");
@@ -146,6 +182,13 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
+            let kick = match KickParameterSet::load(&data.join("params/kick.toml")) {
+                Ok(k) => k,
+                Err(e) => {
+                    error!("{e}");
+                    return ExitCode::from(2);
+                }
+            };
             let gains = match JointControlGains::load(&data.join("params/joint_control.toml")) {
                 Ok(g) => g,
                 Err(e) => {
@@ -156,9 +199,13 @@ fn main() -> ExitCode {
             let mut brain = Brain::new(robot_type, unum, stand, formation)
                 .with_team(&team)
                 .with_walk_parameters(&walk)
+                .with_kick_parameters(&kick, &walk)
                 .with_joint_control(gains);
             if let Some(c) = scripted_walk {
                 brain.set_order(Order::Walk(c));
+            }
+            if let Some(k) = scripted_kick {
+                brain.set_order(Order::Kick(k));
             }
             let config = PlayerConfig {
                 host,

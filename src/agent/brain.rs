@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::skills::joint_control::{JointControlGains, JointController};
+use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill};
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{WalkParameterSet, WalkRequest, WalkSkill};
 use crate::strategy::formation::BeamFormation;
@@ -27,6 +28,7 @@ pub struct Brain {
     stand: StandPose,
     controller: JointController,
     walk: WalkSkill,
+    kick: KickBehaviour,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -42,11 +44,9 @@ impl Brain {
         stand: StandPose,
         formation: BeamFormation,
     ) -> Brain {
-        let walk = WalkSkill::new(
-            WalkParameterSet::builtin().for_type(robot_type).clone(),
-            robot_type,
-            &stand,
-        );
+        let walk_set = WalkParameterSet::builtin();
+        let walk = WalkSkill::new(walk_set.for_type(robot_type).clone(), robot_type, &stand);
+        let kick = kick_behaviour(&KickParameterSet::builtin(), &walk_set, robot_type, &stand);
         Brain {
             robot_type,
             requested_unum: unum,
@@ -58,6 +58,7 @@ impl Brain {
             stand,
             controller: JointController::new(robot_type, JointControlGains::builtin()),
             walk,
+            kick,
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -96,6 +97,17 @@ impl Brain {
             self.robot_type,
             &self.stand,
         );
+        self
+    }
+
+    /// Uses these kick parameters (from the data folder); call after
+    /// [`Self::with_walk_parameters`], the kick starts from the walk's stance.
+    pub fn with_kick_parameters(
+        mut self,
+        kick: &KickParameterSet,
+        walk: &WalkParameterSet,
+    ) -> Brain {
+        self.kick = kick_behaviour(kick, walk, self.robot_type, &self.stand);
         self
     }
 
@@ -165,14 +177,20 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
-        let request = match order {
-            Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
-            _ => WalkRequest::Stand,
+        let (targets, speeds) = match order {
+            // the kick behaviour approaches with the walk, then kicks
+            Order::Kick(k) if !self.beam_allowed() => {
+                self.kick.step(&k, &self.world, &mut self.walk, self.gyro)
+            }
+            Order::Walk(c) if !self.beam_allowed() => (
+                self.walk.step(WalkRequest::Walk(c), self.gyro).targets,
+                None,
+            ),
+            _ => (self.walk.step(WalkRequest::Stand, self.gyro).targets, None),
         };
-        let walk = self.walk.step(request, self.gyro);
-        self.action.joint_speeds = self
-            .controller
-            .step(&self.joint_angles, &walk.targets, None);
+        self.action.joint_speeds =
+            self.controller
+                .step(&self.joint_angles, &targets, speeds.as_ref());
         self.action.beam = beam;
         if let Some(b) = beam {
             self.world.beamed(b.x, b.y, b.rotation_deg);
@@ -180,6 +198,20 @@ impl Brain {
         self.action.say = say;
         self.action.encode(self.robot_type, out);
     }
+}
+
+fn kick_behaviour(
+    kick: &KickParameterSet,
+    walk: &WalkParameterSet,
+    robot_type: RobotType,
+    stand: &StandPose,
+) -> KickBehaviour {
+    KickBehaviour::new(KickSkill::new(
+        kick.for_type(robot_type).clone(),
+        walk.for_type(robot_type),
+        robot_type,
+        stand,
+    ))
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 pub mod getup;
 pub mod joint_control;
 pub mod keyframe;
+pub mod kick;
 pub mod leg_geometry;
 pub mod leg_kinematics;
 pub mod pose;

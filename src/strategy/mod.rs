@@ -8,6 +8,7 @@
 pub mod formation;
 
 use crate::protocol::{Beam, SayMessage};
+use crate::skills::kick::KickOrder;
 use crate::skills::walk::WalkCommand;
 use crate::world::World;
 
@@ -20,6 +21,8 @@ pub enum Order {
     Stand,
     /// Walk with this command, robot frame.
     Walk(WalkCommand),
+    /// Approach the ball and kick it (skills::kick).
+    Kick(KickOrder),
 }
 
 /// One cycle's decision.

@@ -32,7 +32,7 @@ pub struct WalkSkill {
 }
 
 /// The foot frame of the IK (below the ankle) from a sole-centre pose.
-fn foot_frame(sole_centre: &Isometry3<f64>, geometry: &LegGeometry) -> FootPose {
+pub(crate) fn foot_frame(sole_centre: &Isometry3<f64>, geometry: &LegGeometry) -> FootPose {
     let origin = sole_centre * Translation3::new(-geometry.sole_centre_x, 0.0, 0.0);
     FootPose {
         position: origin.translation.vector,

@@ -1,0 +1,218 @@
+//! The approach: walk to the kick pose for the wanted direction, until the
+//! ball sits within the tolerances thesis §4.4 names (distance to the ball,
+//! min/max x and y to the ball, kick angle error and angle region error).
+//!
+//! The kick's own foot path serves directions within `max_kick_angle_deg`
+//! of the robot's heading (plus the angle region error); the approach turns
+//! the robot for the rest, circling the ball.
+
+use nalgebra::{Rotation2, Vector2};
+
+use super::parameters::KickParameters;
+use super::path::{contact_offset, wanted_ball, Stance};
+use crate::skills::leg_geometry::Side;
+use crate::skills::walk::WalkCommand;
+
+/// The eight tolerances, metres and radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    pub dist_to_ball: f64,
+    pub min_x: f64,
+    pub max_x: f64,
+    pub min_y: f64,
+    pub max_y: f64,
+    pub rel_desired_pos_y: f64,
+    pub kick_ang_error: f64,
+    pub kick_ang_region_error: f64,
+}
+
+impl Tolerances {
+    pub fn from_parameters(p: &KickParameters) -> Tolerances {
+        Tolerances {
+            dist_to_ball: p.dist_to_ball,
+            min_x: p.dist_to_ball_min_x,
+            max_x: p.dist_to_ball_max_x,
+            min_y: p.dist_to_ball_min_y,
+            max_y: p.dist_to_ball_max_y,
+            rel_desired_pos_y: p.rel_desired_pos_y,
+            kick_ang_error: p.kick_ang_error_deg.to_radians(),
+            kick_ang_region_error: p.kick_ang_region_error_deg.to_radians(),
+        }
+    }
+
+    /// The tolerances with a setplay's deltas added: the `Approach`
+    /// parameter's eight values in thesis §4.4 order (docs/setplays.md,
+    /// `setplay::view::ApproachDeltas`), metres and degrees.
+    pub fn with_deltas(self, d: [f64; 8]) -> Tolerances {
+        Tolerances {
+            dist_to_ball: self.dist_to_ball + d[0],
+            min_x: self.min_x + d[1],
+            max_x: self.max_x + d[2],
+            min_y: self.min_y + d[3],
+            max_y: self.max_y + d[4],
+            rel_desired_pos_y: self.rel_desired_pos_y + d[5],
+            kick_ang_error: (self.kick_ang_error + d[6].to_radians()).max(0.0),
+            kick_ang_region_error: (self.kick_ang_region_error + d[7].to_radians()).max(0.0),
+        }
+    }
+}
+
+/// What the approach wants this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ApproachStep {
+    /// Walk with this command.
+    Walk(WalkCommand),
+    /// In the kick pose: kick with `side` along `direction` (rad, robot
+    /// frame).
+    Kick { side: Side, direction: f64 },
+}
+
+/// The foot that kicks toward `direction` (robot frame) with the ball at
+/// `ball` (torso frame): the outside foot for angled kicks (no crossing of
+/// the legs), the ball's side for straight ones.
+pub fn kicking_side(direction: f64, ball: Vector2<f64>) -> Side {
+    if direction > 0.15 {
+        Side::Left
+    } else if direction < -0.15 {
+        Side::Right
+    } else if ball.y >= 0.0 {
+        Side::Left
+    } else {
+        Side::Right
+    }
+}
+
+/// One approach decision. `ball`: the ball centre's ground point in the
+/// torso frame; `direction`: the wanted kick direction relative to the
+/// robot's heading, rad.
+pub fn approach(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    ball: Vector2<f64>,
+    direction: f64,
+) -> ApproachStep {
+    let region = p.max_kick_angle_deg.to_radians();
+    // the foot path serves up to `region`; the robot turns for the rest
+    let kick_dir = direction.clamp(-region, region);
+    let turn_needed = direction - kick_dir;
+    let side = kicking_side(kick_dir, ball);
+    let sign = side.sign();
+    let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
+    let mut q = p.clone();
+    q.dist_to_ball = tol.dist_to_ball;
+    q.rel_desired_pos_y = tol.rel_desired_pos_y;
+    let to_torso = Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
+    let wanted = wanted_ball(&q, stance, sign, d) - to_torso;
+    // the ball relative to the kicking foot's contact point, kick frame
+    let contact = Vector2::new(0.0, sign * stance.foot_separation) + contact_offset(d) - to_torso;
+    let rel = Rotation2::new(-kick_dir) * (ball - contact);
+    let in_box = rel.x >= tol.min_x
+        && rel.x <= tol.max_x
+        && rel.y - tol.rel_desired_pos_y * sign >= tol.min_y
+        && rel.y - tol.rel_desired_pos_y * sign <= tol.max_y;
+    let angle_ok = turn_needed.abs() <= tol.kick_ang_error
+        || (direction.abs() - region).abs() <= tol.kick_ang_region_error
+            && turn_needed.abs() <= tol.kick_ang_region_error;
+    if in_box && angle_ok {
+        return ApproachStep::Kick {
+            side,
+            direction: direction.clamp(
+                -region - tol.kick_ang_region_error,
+                region + tol.kick_ang_region_error,
+            ),
+        };
+    }
+    // where the torso must go: rotating about the ball by the turn still
+    // needed puts the ball at `wanted` once the turn is done
+    let target = ball - Rotation2::new(turn_needed) * wanted;
+    let err = target;
+    let far = err.norm() > 0.25;
+    let gain = p.approach_gain;
+    let speed = p.approach_speed;
+    let (mut fwd, mut left) = (gain * err.x, gain * err.y);
+    let n = (fwd * fwd + left * left).sqrt();
+    if n > speed {
+        fwd *= speed / n;
+        left *= speed / n;
+    }
+    // far away: face the ball while walking; near: face the kick direction
+    let heading = if far {
+        err.y.atan2(err.x.max(0.05)) * 0.5 + turn_needed * 0.5
+    } else {
+        turn_needed
+    };
+    let max_turn = p.approach_turn_deg.to_radians();
+    let turn = (gain * 1.5 * heading).clamp(-max_turn, max_turn);
+    ApproachStep::Walk(WalkCommand {
+        forward: fwd,
+        left: left * 0.7,
+        turn,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::RobotType;
+    use crate::skills::kick::parameters::KickParameterSet;
+
+    fn setup() -> (KickParameters, Tolerances, Stance) {
+        let p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        let t = Tolerances::from_parameters(&p);
+        let s = Stance {
+            foot_separation: 0.1,
+            torso_height: 0.36,
+            torso_x: -0.03,
+        };
+        (p, t, s)
+    }
+
+    #[test]
+    fn kicks_when_the_ball_is_at_the_wanted_place() {
+        let (p, t, s) = setup();
+        for side in [Side::Left, Side::Right] {
+            let sign = side.sign();
+            let wanted = wanted_ball(&p, &s, sign, Vector2::new(1.0, 0.0))
+                - Vector2::new(s.torso_x, sign * s.foot_separation * 0.5);
+            assert_eq!(
+                approach(&p, &t, &s, wanted, 0.0),
+                ApproachStep::Kick {
+                    side,
+                    direction: 0.0
+                }
+            );
+        }
+    }
+
+    #[test]
+    fn walks_toward_a_ball_ahead_and_turns_for_a_wide_kick() {
+        let (p, t, s) = setup();
+        let ApproachStep::Walk(c) = approach(&p, &t, &s, Vector2::new(0.5, 0.0), 0.0) else {
+            panic!("a ball 0.5 m ahead is not in the kick pose")
+        };
+        assert!(c.forward > 0.1, "{c:?}");
+        // 90 deg to the left: the path serves 45, the robot turns left
+        let ApproachStep::Walk(c) = approach(
+            &p,
+            &t,
+            &s,
+            Vector2::new(0.2, 0.05),
+            std::f64::consts::FRAC_PI_2,
+        ) else {
+            panic!("a 90 deg kick needs a turn")
+        };
+        assert!(c.turn > 0.0, "{c:?}");
+    }
+
+    #[test]
+    fn deltas_widen_the_tolerances() {
+        let (p, t, _) = setup();
+        let w = t.with_deltas([0.0, -0.01, 0.01, -0.01, 0.01, 0.0, 2.0, 0.0]);
+        assert!(w.min_x < t.min_x && w.max_x > t.max_x);
+        assert!(w.kick_ang_error > t.kick_ang_error);
+        let _ = p;
+    }
+}

@@ -1,0 +1,349 @@
+//! Every tunable of the kicks, one typed struct per robot type, read from
+//! `params/kick.toml` (a `[default]` block, sparse `[type.N]` overrides) so
+//! that an optimizer can rewrite it. Unknown fields are errors.
+//!
+//! The first eight fields are the omnidirectional kick's eight parameters
+//! (thesis §2.3.1.1: "this model has 8 parameters"); [`MotionParameters`]
+//! gives them as the 8-value `KickParameters` of a definition file. The
+//! approach tolerances are the eight of thesis §4.4, in the order the
+//! setplay's `Approach` deltas use (docs/setplays.md).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::config::{parse_toml, ConfigError};
+use crate::protocol::RobotType;
+
+/// The kick parameters of one robot type. Degrees where a name says
+/// `_deg`, metres and seconds elsewhere.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KickParameters {
+    pub shift_duration: f64,
+    pub windup_duration: f64,
+    pub strike_duration: f64,
+    pub wind_back: f64,
+    pub follow_through: f64,
+    pub strike_height: f64,
+    pub com_shift: f64,
+    pub torso_lean_deg: f64,
+    pub lift_duration: f64,
+    pub retract_duration: f64,
+    pub put_down_duration: f64,
+    pub shift_back_duration: f64,
+    pub lift_height: f64,
+    pub torso_dip: f64,
+    pub torso_forward: f64,
+    pub feed_forward: f64,
+    pub gyro_ankle_pitch_gain: f64,
+    pub gyro_hip_roll_gain: f64,
+    pub max_kick_angle_deg: f64,
+    pub head_pitch_deg: f64,
+    pub dist_to_ball: f64,
+    pub dist_to_ball_min_x: f64,
+    pub dist_to_ball_max_x: f64,
+    pub dist_to_ball_min_y: f64,
+    pub dist_to_ball_max_y: f64,
+    pub rel_desired_pos_y: f64,
+    pub kick_ang_error_deg: f64,
+    pub kick_ang_region_error_deg: f64,
+    pub long_power: f64,
+    pub pass_table: Vec<[f64; 2]>,
+    pub long_distance: f64,
+    pub long_spread: f64,
+    pub pass_spread: f64,
+    pub approach_speed: f64,
+    pub approach_turn_deg: f64,
+    pub approach_gain: f64,
+}
+
+/// The eight motion parameters of thesis §2.3.1.1, in the order of a
+/// definition file's `KickParameters` values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionParameters(pub [f64; 8]);
+
+/// Names of [`MotionParameters`]' values, in order.
+pub const MOTION_PARAMETER_NAMES: [&str; 8] = [
+    "shift_duration",
+    "windup_duration",
+    "strike_duration",
+    "wind_back",
+    "follow_through",
+    "strike_height",
+    "com_shift",
+    "torso_lean_deg",
+];
+
+impl KickParameters {
+    /// The eight motion parameters as a definition file lists them.
+    pub fn motion(&self) -> MotionParameters {
+        MotionParameters([
+            self.shift_duration,
+            self.windup_duration,
+            self.strike_duration,
+            self.wind_back,
+            self.follow_through,
+            self.strike_height,
+            self.com_shift,
+            self.torso_lean_deg,
+        ])
+    }
+
+    /// These parameters with the eight motion values replaced (an
+    /// optimizer's sample); checked like a file.
+    pub fn with_motion(&self, m: MotionParameters) -> Result<KickParameters, String> {
+        let [a, b, c, d, e, f, g, h] = m.0;
+        let p = KickParameters {
+            shift_duration: a,
+            windup_duration: b,
+            strike_duration: c,
+            wind_back: d,
+            follow_through: e,
+            strike_height: f,
+            com_shift: g,
+            torso_lean_deg: h,
+            ..self.clone()
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The pass power for a wanted ball travel: piecewise linear through
+    /// `pass_table`, held at its ends, never above 1.
+    pub fn pass_power(&self, distance: f64) -> f64 {
+        let t = &self.pass_table;
+        let Some(first) = t.first() else {
+            return self.long_power;
+        };
+        if distance <= first[0] {
+            return first[1].min(1.0);
+        }
+        for w in t.windows(2) {
+            let ([d0, p0], [d1, p1]) = (w[0], w[1]);
+            if distance <= d1 {
+                let f = (distance - d0) / (d1 - d0);
+                return (p0 + f * (p1 - p0)).min(1.0);
+            }
+        }
+        t.last().map_or(self.long_power, |l| l[1]).min(1.0)
+    }
+
+    /// Checks what the motion relies on.
+    pub fn validate(&self) -> Result<(), String> {
+        let durations = [
+            ("shift_duration", self.shift_duration),
+            ("windup_duration", self.windup_duration),
+            ("strike_duration", self.strike_duration),
+            ("lift_duration", self.lift_duration),
+            ("retract_duration", self.retract_duration),
+            ("put_down_duration", self.put_down_duration),
+            ("shift_back_duration", self.shift_back_duration),
+        ];
+        for (name, v) in durations {
+            if !(v.is_finite() && (0.02..=3.0).contains(&v)) {
+                return Err(format!("{name} = {v}: must be in [0.02, 3] s"));
+            }
+        }
+        let lengths = [
+            ("wind_back", self.wind_back),
+            ("follow_through", self.follow_through),
+            ("strike_height", self.strike_height),
+            ("lift_height", self.lift_height),
+            ("torso_dip", self.torso_dip),
+        ];
+        for (name, v) in lengths {
+            if !(v.is_finite() && (0.0..=0.3).contains(&v)) {
+                return Err(format!("{name} = {v}: must be in [0, 0.3] m"));
+            }
+        }
+        if !(0.0..=1.3).contains(&self.com_shift) {
+            return Err(format!(
+                "com_shift = {}: must be in [0, 1.3]",
+                self.com_shift
+            ));
+        }
+        if !(0.0..=90.0).contains(&self.max_kick_angle_deg) {
+            return Err("max_kick_angle_deg: must be in [0, 90]".to_owned());
+        }
+        if !(self.long_power > 0.0 && self.long_power <= 1.5) {
+            return Err("long_power: must be in (0, 1.5]".to_owned());
+        }
+        if self.dist_to_ball_min_x > self.dist_to_ball_max_x
+            || self.dist_to_ball_min_y > self.dist_to_ball_max_y
+        {
+            return Err("dist_to_ball_min_*: must not exceed dist_to_ball_max_*".to_owned());
+        }
+        if self
+            .pass_table
+            .windows(2)
+            .any(|w| !(w[0][0] < w[1][0] && w[0][1] <= w[1][1]))
+        {
+            return Err(
+                "pass_table: distances must rise strictly and powers must not fall".to_owned(),
+            );
+        }
+        if self
+            .pass_table
+            .iter()
+            .any(|[d, p]| !(d.is_finite() && p.is_finite() && *p > 0.0))
+        {
+            return Err("pass_table: finite distances and positive powers".to_owned());
+        }
+        let rest = [
+            self.torso_lean_deg,
+            self.torso_forward,
+            self.feed_forward,
+            self.gyro_ankle_pitch_gain,
+            self.gyro_hip_roll_gain,
+            self.head_pitch_deg,
+            self.dist_to_ball,
+            self.rel_desired_pos_y,
+            self.kick_ang_error_deg,
+            self.kick_ang_region_error_deg,
+            self.long_distance,
+            self.long_spread,
+            self.pass_spread,
+            self.approach_speed,
+            self.approach_turn_deg,
+            self.approach_gain,
+        ];
+        if rest.iter().any(|v| !v.is_finite()) {
+            return Err("every parameter must be a finite number".to_owned());
+        }
+        Ok(())
+    }
+}
+
+/// `params/kick.toml`: a default block and sparse per-type overrides.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KickFile {
+    default: KickParameters,
+    #[serde(default)]
+    r#type: BTreeMap<String, toml::Table>,
+}
+
+/// The kick parameters of all five types.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KickParameterSet {
+    per_type: Vec<KickParameters>,
+}
+
+/// The built-in copy of `params/kick.toml`.
+pub const DEFAULT_KICK_TOML: &str = include_str!("../../../params/kick.toml");
+
+impl KickParameterSet {
+    pub fn load(path: &Path) -> Result<KickParameterSet, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        KickParameterSet::parse(path, &text)
+    }
+
+    /// Parses the file's text; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<KickParameterSet, ConfigError> {
+        let file: KickFile = parse_toml(path, text)?;
+        let invalid = |message: String| ConfigError::Invalid {
+            path: path.to_owned(),
+            line: 1,
+            message,
+        };
+        if let Some(k) = file.r#type.keys().find(|k| {
+            k.parse::<u8>()
+                .ok()
+                .and_then(RobotType::new)
+                .is_none_or(|t| t.id().to_string() != **k)
+        }) {
+            return Err(invalid(format!("type.{k}: robot types are 0..4")));
+        }
+        let base =
+            toml::Table::try_from(&file.default).map_err(|e| invalid(format!("default: {e}")))?;
+        let per_type = RobotType::ALL
+            .iter()
+            .map(|t| {
+                let mut table = base.clone();
+                for (k, v) in file.r#type.get(&t.id().to_string()).into_iter().flatten() {
+                    if table.insert(k.clone(), v.clone()).is_none() {
+                        return Err(invalid(format!("type.{}: unknown field `{k}`", t.id())));
+                    }
+                }
+                let p: KickParameters = table
+                    .try_into()
+                    .map_err(|e| invalid(format!("type.{}: {e}", t.id())))?;
+                p.validate()
+                    .map_err(|m| invalid(format!("type.{}: {m}", t.id())))?;
+                Ok(p)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(KickParameterSet { per_type })
+    }
+
+    pub fn builtin() -> KickParameterSet {
+        // covered by a test; an unreadable built-in copy is a build error
+        KickParameterSet::parse(Path::new("params/kick.toml"), DEFAULT_KICK_TOML)
+            .unwrap_or_else(|e| panic!("built-in params/kick.toml: {e}"))
+    }
+
+    pub fn for_type(&self, robot_type: RobotType) -> &KickParameters {
+        &self.per_type[usize::from(robot_type.id())]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_file_loads_for_every_type() {
+        let set = KickParameterSet::builtin();
+        for t in RobotType::ALL {
+            set.for_type(t).validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn overrides_unknown_fields_and_bad_values() {
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwind_back = 0.123\n");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        assert_eq!(set.for_type(RobotType::ALL[3]).wind_back, 0.123);
+        assert_ne!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwobble = 1.0\n");
+        let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+        assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.9]\nwind_back = 0.1\n");
+        assert!(KickParameterSet::parse(Path::new("k.toml"), &text).is_err());
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.1]\nstrike_duration = 0.0\n");
+        let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+        assert!(e.to_string().contains("strike_duration"), "{e}");
+        let text = DEFAULT_KICK_TOML.replace("wind_back = ", "wind_backs = ");
+        let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+        assert!(e.to_string().starts_with("k.toml:"), "{e}");
+    }
+
+    #[test]
+    fn motion_round_trips_and_is_checked() {
+        let p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        let m = p.motion();
+        assert_eq!(p.with_motion(m).unwrap(), p);
+        let mut bad = m;
+        bad.0[2] = -1.0;
+        assert!(p.with_motion(bad).is_err());
+    }
+
+    #[test]
+    fn pass_power_interpolates_and_clamps() {
+        let mut p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        p.pass_table = vec![[2.0, 0.2], [6.0, 0.6], [12.0, 1.0]];
+        assert!((p.pass_power(4.0) - 0.4).abs() < 1e-12);
+        assert!((p.pass_power(1.0) - 0.2).abs() < 1e-12);
+        assert!((p.pass_power(20.0) - 1.0).abs() < 1e-12);
+        assert!(p.pass_power(5.0) < p.pass_power(7.0));
+    }
+}
