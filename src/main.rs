@@ -281,3 +281,21 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kick_orders_parse_and_bad_ones_are_refused() {
+        let k = parse_kick_order("long").unwrap();
+        assert_eq!(k.kind, KickKind::Long);
+        assert_eq!(k.direction, 0.0);
+        let k = parse_kick_order("pass:5@45").unwrap();
+        assert_eq!(k.kind, KickKind::Pass { distance: 5.0 });
+        assert!((k.direction - 45f64.to_radians()).abs() < 1e-12);
+        for bad in ["", "pass", "pass:-1", "pass:x", "long@", "long@nan", "shot"] {
+            assert!(parse_kick_order(bad).is_err(), "{bad:?}");
+        }
+    }
+}

@@ -50,7 +50,8 @@ mod tests {
         let p = KickParameterSet::builtin()
             .for_type(RobotType::ALL[0])
             .clone();
-        assert_eq!(kick_for(&p, 3.0), KickKind::Pass { distance: 3.0 });
+        let short = 0.5 * p.long_distance;
+        assert_eq!(kick_for(&p, short), KickKind::Pass { distance: short });
         assert_eq!(kick_for(&p, 40.0), KickKind::Long);
         let e = expected(&p, KickKind::Pass { distance: 100.0 });
         assert!(e.distance <= p.long_distance);

@@ -339,9 +339,9 @@ mod tests {
     #[test]
     fn a_pass_swings_less_than_a_long_kick() {
         let s = skill(RobotType::ALL[0]);
-        assert!(s.power(KickKind::Pass { distance: 3.0 }) < s.power(KickKind::Long));
+        assert!(s.power(KickKind::Pass { distance: 1.0 }) < s.power(KickKind::Long));
         assert!(
-            s.power(KickKind::Pass { distance: 3.0 }) < s.power(KickKind::Pass { distance: 8.0 })
+            s.power(KickKind::Pass { distance: 1.0 }) < s.power(KickKind::Pass { distance: 2.0 })
         );
     }
 }
