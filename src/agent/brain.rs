@@ -306,4 +306,25 @@ mod tests {
             crate::skills::walk::WalkMode::Walking
         );
     }
+
+    #[test]
+    fn a_kick_order_without_a_seen_ball_stands_and_does_not_kick() {
+        use crate::skills::kick::{KickKind, KickOrder};
+        let mut b = brain();
+        b.set_order(Order::Kick(KickOrder {
+            kind: KickKind::Long,
+            direction: 0.0,
+        }));
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))").unwrap());
+        let mut out = String::new();
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(!b.kick.kicking());
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Standing
+        );
+    }
 }
