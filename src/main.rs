@@ -10,6 +10,7 @@ use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
 use nao3d::skills::joint_control::JointControlGains;
+use nao3d::skills::kick::{KickKind, KickOrder, KickParameterSet};
 use nao3d::skills::stand::StandPose;
 use nao3d::skills::walk::{WalkCommand, WalkParameterSet, WalkToParams};
 use nao3d::strategy::behaviour::BehaviourParams;
@@ -54,6 +55,12 @@ enum Command {
         /// m/s, deg/s.
         #[arg(long, value_name = "FWD,LEFT,TURN", value_parser = parse_walk_command)]
         scripted_walk: Option<WalkCommand>,
+        /// Skill testing: approach the ball and kick it whenever beaming is
+        /// not allowed: "long" or "pass:DIST" (m), optionally "@DEG" for
+        /// the direction in the team frame (default 0, toward the
+        /// opponent goal), e.g. "pass:5@45".
+        #[arg(long, value_name = "long|pass:DIST[@DEG]", value_parser = parse_kick_order, conflicts_with = "scripted_walk")]
+        scripted_kick: Option<KickOrder>,
         /// Folder with the data files (params/, formations/, motions/,
         /// setplays/).
         #[arg(long, default_value = ".")]
@@ -96,6 +103,34 @@ fn parse_walk_command(text: &str) -> Result<WalkCommand, String> {
     }
 }
 
+fn parse_kick_order(text: &str) -> Result<KickOrder, String> {
+    let (kind, deg) = match text.split_once('@') {
+        Some((k, d)) => (
+            k,
+            d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?,
+        ),
+        None => (text, 0.0),
+    };
+    let kind = match kind.trim().split_once(':') {
+        None if kind.trim() == "long" => KickKind::Long,
+        Some(("pass", d)) => {
+            let distance = d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?;
+            if !(distance.is_finite() && distance > 0.0) {
+                return Err("pass distance: a positive number of metres".to_owned());
+            }
+            KickKind::Pass { distance }
+        }
+        _ => return Err("expected long or pass:DIST, then optionally @DEG".to_owned()),
+    };
+    if !deg.is_finite() {
+        return Err("direction: a finite number of degrees".to_owned());
+    }
+    Ok(KickOrder {
+        kind,
+        direction: deg.to_radians(),
+    })
+}
+
 fn init_logging() {
     use tracing_subscriber::EnvFilter;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
@@ -119,6 +154,7 @@ fn load_brain(
     let stand = StandPose::load(&data.join("params/stand.toml")).map_err(|e| s(&e))?;
     let formation = BeamFormation::load(&data.join("formations/beam.toml")).map_err(|e| s(&e))?;
     let walk = WalkParameterSet::load(&data.join("params/walk.toml")).map_err(|e| s(&e))?;
+    let kick = KickParameterSet::load(&data.join("params/kick.toml")).map_err(|e| s(&e))?;
     let gains =
         JointControlGains::load(&data.join("params/joint_control.toml")).map_err(|e| s(&e))?;
     let walk_to = WalkToParams::load(&data.join("params/walk_to.toml")).map_err(|e| s(&e))?;
@@ -139,6 +175,7 @@ fn load_brain(
     Ok(Brain::new(robot_type, unum, stand, formation)
         .with_team(team)
         .with_walk_parameters(&walk)
+        .with_kick_parameters(&kick, &walk)
         .with_joint_control(gains)
         .with_walk_to(walk_to)
         .with_behaviour(behaviour)
@@ -166,6 +203,7 @@ fn main() -> ExitCode {
             sync,
             data,
             scripted_walk,
+            scripted_kick,
         } => {
             if !valid_team_name(&team) {
                 error!("--team {team:?}: use 1-15 letters, digits, '_' or '-'");
@@ -183,6 +221,9 @@ fn main() -> ExitCode {
             };
             if let Some(c) = scripted_walk {
                 brain.set_order(Order::Walk(c));
+            }
+            if let Some(k) = scripted_kick {
+                brain.set_order(Order::Kick(k));
             }
             let config = PlayerConfig {
                 host,
@@ -259,6 +300,24 @@ fn main() -> ExitCode {
                     ExitCode::FAILURE
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kick_orders_parse_and_bad_ones_are_refused() {
+        let k = parse_kick_order("long").unwrap();
+        assert_eq!(k.kind, KickKind::Long);
+        assert_eq!(k.direction, 0.0);
+        let k = parse_kick_order("pass:5@45").unwrap();
+        assert_eq!(k.kind, KickKind::Pass { distance: 5.0 });
+        assert!((k.direction - 45f64.to_radians()).abs() < 1e-12);
+        for bad in ["", "pass", "pass:-1", "pass:x", "long@", "long@nan", "shot"] {
+            assert!(parse_kick_order(bad).is_err(), "{bad:?}");
         }
     }
 }

@@ -11,6 +11,7 @@ use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::setplay::bind::BoundSetplay;
 use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
+use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill};
 use crate::skills::pose::LegPoseParams;
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{
@@ -50,6 +51,7 @@ pub struct Brain {
     /// (`params/crouch.toml`). Live (2026-12-13) two of five wall players
     /// fell when switched straight from the crouch to the stand targets.
     rise_time: f64,
+    kick: KickBehaviour,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -67,11 +69,9 @@ impl Brain {
         stand: StandPose,
         formation: BeamFormation,
     ) -> Brain {
-        let walk = WalkSkill::new(
-            WalkParameterSet::builtin().for_type(robot_type).clone(),
-            robot_type,
-            &stand,
-        );
+        let walk_set = WalkParameterSet::builtin();
+        let walk = WalkSkill::new(walk_set.for_type(robot_type).clone(), robot_type, &stand);
+        let kick = kick_behaviour(&KickParameterSet::builtin(), &walk_set, robot_type, &stand);
         Brain {
             robot_type,
             requested_unum: unum,
@@ -89,6 +89,7 @@ impl Brain {
             rise: None,
             rise_time: 2.0
                 * LegPoseParams::builtin_crouch().map_or(0.5, |p| p.transition.max(CYCLE)),
+            kick,
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -152,6 +153,17 @@ impl Brain {
     /// The strategy (its setplay status, for logs and tests).
     pub fn strategy(&self) -> &Strategy {
         &self.strategy
+    }
+
+    /// Uses these kick parameters (from the data folder); call after
+    /// [`Self::with_walk_parameters`], the kick starts from the walk's stance.
+    pub fn with_kick_parameters(
+        mut self,
+        kick: &KickParameterSet,
+        walk: &WalkParameterSet,
+    ) -> Brain {
+        self.kick = kick_behaviour(kick, walk, self.robot_type, &self.stand);
+        self
     }
 
     /// Uses these joint-controller gains.
@@ -237,17 +249,23 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
-        let (request, crouch) = self.dispatch(order);
-        let walk = self.walk.step(request, self.gyro);
-        self.action.joint_speeds = match crouch {
-            Some(c) => self
-                .controller
-                .step(&self.joint_angles, &c.targets, Some(&c.speeds)),
-            None => {
-                let targets = self.rising(&walk.targets);
-                self.controller.step(&self.joint_angles, &targets, None)
+        let (targets, speeds) = match order {
+            // the kick behaviour approaches with the walk, then kicks
+            Order::Kick(k) if !self.beam_allowed() => {
+                self.kick.step(&k, &self.world, &mut self.walk, self.gyro)
+            }
+            _ => {
+                let (request, crouch) = self.dispatch(order);
+                let walk = self.walk.step(request, self.gyro);
+                match crouch {
+                    Some(c) => (c.targets, Some(c.speeds)),
+                    None => (self.rising(&walk.targets), None),
+                }
             }
         };
+        self.action.joint_speeds =
+            self.controller
+                .step(&self.joint_angles, &targets, speeds.as_ref());
         self.action.beam = beam;
         if let Some(b) = beam {
             self.world.beamed(b.x, b.y, b.rotation_deg);
@@ -357,6 +375,20 @@ impl Brain {
         }
         out
     }
+}
+
+fn kick_behaviour(
+    kick: &KickParameterSet,
+    walk: &WalkParameterSet,
+    robot_type: RobotType,
+    stand: &StandPose,
+) -> KickBehaviour {
+    KickBehaviour::new(KickSkill::new(
+        kick.for_type(robot_type).clone(),
+        walk.for_type(robot_type),
+        robot_type,
+        stand,
+    ))
 }
 
 #[cfg(test)]
@@ -557,5 +589,26 @@ mod tests {
             WalkRequest::Walk(c) => assert!(c.forward > 0.0, "{c:?}"),
             r => panic!("{r:?}"),
         }
+    }
+
+    #[test]
+    fn a_kick_order_without_a_seen_ball_stands_and_does_not_kick() {
+        use crate::skills::kick::{KickKind, KickOrder};
+        let mut b = brain();
+        b.set_order(Order::Kick(KickOrder {
+            kind: KickKind::Long,
+            direction: 0.0,
+        }));
+        b.perceive(&parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))").unwrap());
+        let mut out = String::new();
+        for _ in 0..50 {
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(!b.kick.kicking());
+        assert_eq!(
+            b.walk.engine().mode(),
+            crate::skills::walk::WalkMode::Standing
+        );
     }
 }

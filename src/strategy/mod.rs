@@ -19,6 +19,7 @@ use nalgebra::Point2;
 use crate::protocol::{Beam, SayMessage};
 use crate::setplay::bind::BoundSetplay;
 use crate::setplay::view::PlayMode as SetplayMode;
+use crate::skills::kick::KickOrder;
 use crate::skills::walk::{Pose2, WalkCommand};
 use crate::world::game::PlayMode;
 use crate::world::{field, World};
@@ -48,6 +49,8 @@ pub enum Order {
     },
     /// The blocking crouch (thesis §4.7) where the robot stands.
     Crouch,
+    /// Approach the ball and kick it (skills::kick).
+    Kick(KickOrder),
 }
 
 /// One cycle's decision.

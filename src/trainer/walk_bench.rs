@@ -183,8 +183,7 @@ async fn pose_attempt(
     w.monitor()
         .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
     let (mut t0, mut arrived, mut fell) = (None, None, false);
-    let mut last = None;
-    loop {
+    let (pos_err, yaw_err, elapsed) = loop {
         let s = w.monitor().next().await?;
         if s.play_mode != Some(PlayMode::PlayOn) {
             continue;
@@ -200,7 +199,6 @@ async fn pose_attempt(
         let pos_err =
             ((p.position.x - target.x).powi(2) + (p.position.y - target.y).powi(2)).sqrt();
         let yaw_err = wrap(p.yaw - target.heading).abs().to_degrees();
-        last = Some((pos_err, yaw_err, elapsed));
         fell |= p.is_fallen();
         let inside = pos_err <= 0.05 && yaw_err <= 5.0;
         match (inside, arrived) {
@@ -210,11 +208,10 @@ async fn pose_attempt(
         }
         // done: a fall, the limit, or settled inside for a second
         if fell || elapsed >= a.seconds || arrived.is_some_and(|t| elapsed - t >= 1.0) {
-            break;
+            break (pos_err, yaw_err, elapsed);
         }
-    }
+    };
     w.keep(players);
-    let (pos_err, yaw_err, elapsed) = last.unwrap_or((f64::NAN, f64::NAN, 0.0));
     Ok(vec![
         f64::from(u8::from(fell)),
         pos_err,
