@@ -161,10 +161,26 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
+            let motions = match nao3d::skills::getup::GetUpMotions::load(&data.join("motions")) {
+                Ok(m) => m,
+                Err(problems) => {
+                    error!("{}", problems.join("; "));
+                    return ExitCode::from(2);
+                }
+            };
+            let getup =
+                match nao3d::skills::getup::GetUpParams::load(&data.join("params/getup.toml")) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        error!("{e}");
+                        return ExitCode::from(2);
+                    }
+                };
             let mut brain = Brain::new(robot_type, unum, stand, formation)
                 .with_team(&team)
                 .with_walk_parameters(&walk)
-                .with_joint_control(gains);
+                .with_joint_control(gains)
+                .with_getup(motions, getup);
             if let Some(c) = scripted_walk {
                 brain.set_order(Order::Walk(c));
             }

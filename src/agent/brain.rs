@@ -8,7 +8,9 @@
 use nalgebra::Vector3;
 
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
+use crate::skills::getup::{GetUp, GetUpInput, GetUpMotions, GetUpParams, Posture};
 use crate::skills::joint_control::{JointControlGains, JointController};
+use crate::skills::keyframe::BodyState;
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
 use crate::strategy::formation::BeamFormation;
@@ -35,6 +37,47 @@ pub struct Brain {
     world: World,
     /// The heading a [`Order::WalkStraight`] holds, team frame, rad.
     held_heading: Option<f64>,
+    /// Fall handling (skills::getup) and what it reads.
+    fall: FallHandling,
+}
+
+/// Fall handling's part of the brain: the state machine, its motions and
+/// parameters, and the low-passed vertical it classifies the posture from.
+struct FallHandling {
+    state: GetUp,
+    motions: GetUpMotions,
+    params: GetUpParams,
+    /// World up in the torso frame (x forward, y left, z up), low-passed
+    /// accelerometer, m/s². The world's `Body::acc` is already turned from
+    /// the scene's frame (x right, y forward) into the torso frame; the
+    /// low pass keeps the vertical and drops the shaking (the same filter
+    /// the get-ups were tuned with live, examples/motion_live).
+    up: Vector3<f64>,
+    /// An [`Order::Fall`] has made the robot fall (it falls once per order).
+    fell_on_order: bool,
+}
+
+impl FallHandling {
+    /// Weight of the newest accelerometer sample in [`Self::up`].
+    const UP_SMOOTHING: f64 = 0.2;
+
+    fn builtin() -> FallHandling {
+        // the crate's own copies are checked by skills::getup's tests
+        let motions = GetUpMotions::builtin().unwrap_or_else(|e| panic!("{e:?}"));
+        let params = toml::from_str(crate::skills::getup::DEFAULT_GETUP_TOML)
+            .unwrap_or_else(|e| panic!("params/getup.toml: {e}"));
+        FallHandling::new(motions, params)
+    }
+
+    fn new(motions: GetUpMotions, params: GetUpParams) -> FallHandling {
+        FallHandling {
+            state: GetUp::Idle,
+            motions,
+            params,
+            up: Vector3::new(0.0, 0.0, crate::world::body::GRAVITY),
+            fell_on_order: false,
+        }
+    }
 }
 
 impl Brain {
@@ -71,7 +114,20 @@ impl Brain {
                 side: None,
             }),
             held_heading: None,
+            fall: FallHandling::builtin(),
         }
+    }
+
+    /// Uses these get-up motions and parameters (from the data folder)
+    /// instead of the built-in copies.
+    pub fn with_getup(mut self, motions: GetUpMotions, params: GetUpParams) -> Brain {
+        self.fall = FallHandling::new(motions, params);
+        self
+    }
+
+    /// Whether fall handling owns the joints this cycle.
+    pub fn is_handling_a_fall(&self) -> bool {
+        self.fall.state.is_active()
     }
 
     /// Names our team, so that the world model tells teammates from
@@ -131,6 +187,10 @@ impl Brain {
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
         self.world.update(p);
+        if p.accelerometer.is_some() {
+            let a = FallHandling::UP_SMOOTHING;
+            self.fall.up = self.fall.up * (1.0 - a) + self.world.body.acc * a;
+        }
         if p.gyro.is_some() {
             self.gyro = p.gyro;
         }
@@ -172,6 +232,42 @@ impl Brain {
         }
     }
 
+    /// One cycle of fall handling: the targets (and feed-forward speeds)
+    /// that override the skills', or `None` when the skills own the joints.
+    fn fall_handling(
+        &mut self,
+        order: Order,
+    ) -> Option<(Joints<Option<f64>>, Option<Joints<f64>>)> {
+        let tilt = (self.fall.up.z / self.fall.up.norm().max(1e-9))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let body = BodyState {
+            angles: self.joint_angles,
+            torso_tilt: tilt,
+            angular_speed: self.gyro.map_or(0.0, |g| g.norm()),
+        };
+        let posture = Posture::classify(self.fall.up, &self.fall.params);
+        let input = GetUpInput {
+            posture,
+            body: &body,
+            robot_type: self.robot_type,
+            dt: crate::skills::joint_control::CYCLE,
+        };
+        let state = std::mem::replace(&mut self.fall.state, GetUp::Idle);
+        let (next, out) = state.step(&input, &self.fall.motions, &self.fall.params);
+        self.fall.state = next;
+        if let Some(step) = out {
+            self.fall.fell_on_order = true;
+            return Some((step.targets, Some(step.speeds)));
+        }
+        match order {
+            Order::Fall { forward } if !self.fall.fell_on_order && !self.beam_allowed() => {
+                Some((fall_pose(&self.stand, forward), None))
+            }
+            _ => None,
+        }
+    }
+
     fn beam_allowed(&self) -> bool {
         self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
@@ -185,6 +281,12 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
+        // Fall handling (skills::getup): while falling or lying, the
+        // get-up's targets override every skill's; the walk stands meanwhile
+        // so that it starts from standing afterwards. An Order::Fall (get-up
+        // bench) first drives the joints into a fall, once.
+        let fall = self.fall_handling(order);
+        let order = if fall.is_some() { Order::Stand } else { order };
         let request = match order {
             Order::Walk(c) if !self.beam_allowed() => WalkRequest::Walk(c),
             Order::WalkStraight(c) if !self.beam_allowed() => {
@@ -196,9 +298,15 @@ impl Brain {
             self.held_heading = None;
         }
         let walk = self.walk.step(request, self.gyro);
-        self.action.joint_speeds = self
-            .controller
-            .step(&self.joint_angles, &walk.targets, None);
+        self.action.joint_speeds = match &fall {
+            Some((targets, speeds)) => {
+                self.controller
+                    .step(&self.joint_angles, targets, speeds.as_ref())
+            }
+            None => self
+                .controller
+                .step(&self.joint_angles, &walk.targets, None),
+        };
         self.action.beam = beam;
         if let Some(b) = beam {
             self.world.beamed(b.x, b.y, b.rotation_deg);
@@ -206,6 +314,28 @@ impl Brain {
         self.action.say = say;
         self.action.encode(self.robot_type, out);
     }
+}
+
+/// The stand pose with the ankles and hips driven so that the robot tips
+/// over forward (`forward`) or backward: the get-up bench's deliberate
+/// fall (the same push examples/motion_live used live).
+fn fall_pose(stand: &StandPose, forward: bool) -> Joints<Option<f64>> {
+    use crate::protocol::JointId;
+    let (ankle, hip) = if forward {
+        (60.0, 60.0)
+    } else {
+        (-45.0, -20.0)
+    };
+    let mut t = stand.targets();
+    for (j, deg) in [
+        (JointId::LeftAnklePitch, ankle),
+        (JointId::LeftHipPitch, hip),
+    ] {
+        let v: f64 = deg;
+        t[j] = Some(v.to_radians());
+        t[j.mirrored()] = Some(v.to_radians());
+    }
+    t
 }
 
 #[cfg(test)]

@@ -24,6 +24,9 @@ pub enum Order {
     /// heading the torso had when the order began (the command's turn is
     /// ignored): straight lines for benches and approaches.
     WalkStraight(WalkCommand),
+    /// Fall over on purpose, forward or backward, then let fall handling
+    /// get up (the get-up bench): once per order.
+    Fall { forward: bool },
 }
 
 /// One cycle's decision.

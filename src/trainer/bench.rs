@@ -37,6 +37,9 @@ pub enum BenchKind {
     /// Walk from standing: speed along the commanded direction, drift,
     /// turn rate, falls.
     Walk(super::walk_bench::WalkArgs),
+    /// Fall forward or backward on purpose, then get up: success, time
+    /// from lying to stable standing.
+    Getup(super::getup_bench::GetUpArgs),
 }
 
 #[derive(Debug, Args)]
@@ -254,6 +257,7 @@ pub fn run_bench(a: BenchArgs) -> ExitCode {
     match a.what {
         BenchKind::Stand(s) => run_stand(s),
         BenchKind::Walk(w) => super::walk_bench::run_walk(w),
+        BenchKind::Getup(g) => super::getup_bench::run_getup(g),
     }
 }
 

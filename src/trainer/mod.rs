@@ -7,6 +7,7 @@ pub mod bench;
 pub mod cli;
 pub mod declaration;
 pub mod fitness;
+pub mod getup_bench;
 pub mod monitor;
 pub mod monitor_cmd;
 pub mod players;

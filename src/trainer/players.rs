@@ -20,8 +20,9 @@ use crate::agent::brain::Brain;
 use crate::agent::config::ConfigError;
 use crate::agent::player::{self, PlayerConfig};
 use crate::protocol::{RobotType, Side};
-use crate::skills::stand::StandPose;
+use crate::skills::getup::{GetUpMotions, GetUpParams};
 use crate::skills::joint_control::JointControlGains;
+use crate::skills::stand::StandPose;
 use crate::skills::walk::WalkParameterSet;
 use crate::strategy::formation::BeamFormation;
 use crate::strategy::Order;
@@ -58,6 +59,8 @@ pub struct PlayerData {
     pub formation: BeamFormation,
     pub walk: WalkParameterSet,
     pub joint_control: JointControlGains,
+    /// Fall handling: `DIR/motions/` get-ups and `DIR/params/getup.toml`.
+    pub getup: (GetUpMotions, GetUpParams),
     /// A fixed order for every player (skill benches), in place of
     /// strategy's.
     pub order: Option<Order>,
@@ -71,6 +74,16 @@ impl PlayerData {
             formation: BeamFormation::load(&dir.join("formations/beam.toml"))?,
             walk: WalkParameterSet::load(&dir.join("params/walk.toml"))?,
             joint_control: JointControlGains::load(&dir.join("params/joint_control.toml"))?,
+            getup: (
+                GetUpMotions::load(&dir.join("motions")).map_err(|problems| {
+                    ConfigError::Invalid {
+                        path: dir.join("motions"),
+                        line: 0,
+                        message: problems.join("; "),
+                    }
+                })?,
+                GetUpParams::load(&dir.join("params/getup.toml"))?,
+            ),
             order: None,
         })
     }
@@ -87,7 +100,8 @@ impl PlayerData {
             )
             .with_team(&spec.team)
             .with_walk_parameters(&self.walk)
-            .with_joint_control(self.joint_control);
+            .with_joint_control(self.joint_control)
+            .with_getup(self.getup.0.clone(), self.getup.1);
             if let Some(order) = self.order {
                 brain.set_order(order);
             }

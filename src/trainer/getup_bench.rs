@@ -1,0 +1,369 @@
+//! `nao3d bench getup`: how reliably and how fast the player gets up after
+//! a fall (issue 5: >= 95 % success on each side, median from lying to
+//! standing <= 1.2 s; the best peers take 0.8-1.0 s).
+//!
+//! Each trial fields a fresh player that beams and settles; at PlayOn it
+//! gets [`Order::Fall`], which drives the joints into a fall forward (face
+//! down) or backward (face up) once; the player's own fall handling
+//! (`skills::getup`, wired in `Brain::act`) then gets it up. The monitor's
+//! ground truth measures: lying is the first moment the torso centre is
+//! under [`AgentPose::FALLEN_HEIGHT`] (0.25 m, the incapable rule's height,
+//! protocol.md §8); stable standing is the torso centre over
+//! [`STAND_HEIGHT`] and upright within [`STAND_TILT_DEG`] for
+//! [`STAND_HOLD`] without a break, timed from the start of that stretch.
+
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::{Args, ValueEnum};
+use futures_util::future::LocalBoxFuture;
+use tracing::error;
+
+use super::bench::{run_bench_attempts, BenchReport};
+use super::cli::{progress, runtime, CommonArgs};
+use super::monitor::{AgentPose, PlayMode, TrainerCommand};
+use super::players::{BrainFactory, PlayerData, PlayerKind, PlayerSpec};
+use super::server::ServerSettings;
+use super::trial::{TrialError, Worker};
+use crate::protocol::{RobotType, Side};
+use crate::strategy::Order;
+
+/// Torso centre height over which the robot may count as standing, m (the
+/// stand pose's is 0.33-0.38 m by type; kneeling and squatting are lower).
+pub const STAND_HEIGHT: f64 = 0.3;
+/// Largest tilt from upright that counts as standing, deg.
+pub const STAND_TILT_DEG: f64 = 15.0;
+/// Standing must last this long without a break, s.
+pub const STAND_HOLD: f64 = 0.5;
+
+/// Which way the robot falls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FallSide {
+    /// Forward, onto the face.
+    Front,
+    /// Backward, onto the back.
+    Back,
+}
+
+#[derive(Debug, Args)]
+pub struct GetUpArgs {
+    /// Robot type, 0..=4.
+    #[arg(long = "type", value_parser = clap::value_parser!(u8).range(0..=4), default_value_t = 0)]
+    pub robot_type: u8,
+    #[arg(long, value_enum, default_value_t = FallSide::Front)]
+    pub side: FallSide,
+    #[arg(long, default_value_t = 10)]
+    pub trials: usize,
+    #[arg(long, default_value_t = 1)]
+    pub servers: usize,
+    /// A trial fails when the robot is not standing this many game
+    /// seconds after it came to lie, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub limit: f64,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// The get-up bench's columns.
+pub const GETUP_COLUMNS: [&str; 6] = [
+    "success",
+    "time_s",
+    "lying_episodes",
+    "fall_s",
+    "max_z_m",
+    "wall_s",
+];
+
+/// One get-up trial, measured from monitor samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GetUpTrack {
+    start: Option<f64>,
+    /// Game time when the torso first came under the fallen height.
+    pub lying_at: Option<f64>,
+    /// Start of the current standing stretch.
+    standing_since: Option<f64>,
+    /// Whether the torso is under the fallen height now.
+    lying: bool,
+    /// Times the torso came under the fallen height (1 = one fall, no
+    /// failed rise that got the torso over it and back down).
+    pub lying_episodes: u32,
+    /// From lying to the start of stable standing, s.
+    pub time: Option<f64>,
+    /// Highest torso centre after lying, m.
+    pub max_z: f64,
+}
+
+impl GetUpTrack {
+    /// Takes one sample: game time, torso centre height and the cosine of
+    /// the tilt (the up axis' z).
+    pub fn add(&mut self, time: f64, z: f64, up_z: f64) {
+        self.start.get_or_insert(time);
+        let lying = z < AgentPose::FALLEN_HEIGHT;
+        if lying && !self.lying {
+            self.lying_episodes += 1;
+        }
+        self.lying = lying;
+        let Some(lying_at) = self.lying_at else {
+            if lying {
+                self.lying_at = Some(time);
+            }
+            return;
+        };
+        if self.time.is_some() {
+            return;
+        }
+        self.max_z = self.max_z.max(z);
+        let standing = z > STAND_HEIGHT && up_z >= STAND_TILT_DEG.to_radians().cos();
+        if !standing {
+            self.standing_since = None;
+            return;
+        }
+        let since = *self.standing_since.get_or_insert(time);
+        if time - since >= STAND_HOLD - 1e-9 {
+            self.time = Some(since - lying_at);
+        }
+    }
+
+    /// Seconds since the first sample.
+    pub fn elapsed(&self, time: f64) -> f64 {
+        self.start.map_or(0.0, |s| time - s)
+    }
+
+    /// Seconds lying without having stood up yet.
+    pub fn lying_for(&self, time: f64) -> Option<f64> {
+        self.lying_at.map(|t| time - t)
+    }
+}
+
+/// How long the deliberate fall may take before the trial gives up on it,
+/// game s.
+const FALL_TIMEOUT: f64 = 5.0;
+
+async fn getup_attempt(
+    w: &mut Worker,
+    spec: &PlayerSpec,
+    brains: &BrainFactory,
+    limit: f64,
+) -> Result<Vec<f64>, TrialError> {
+    let started = Instant::now();
+    let players = w
+        .prepare(
+            std::slice::from_ref(spec),
+            brains,
+            Duration::from_secs(20),
+            50,
+        )
+        .await?;
+    w.monitor()
+        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
+    let mut track = GetUpTrack::default();
+    loop {
+        let s = w.monitor().next().await?;
+        if s.play_mode != Some(PlayMode::PlayOn) {
+            continue;
+        }
+        let Some(p) = s.agent(spec.side, spec.unum) else {
+            return Err(TrialError::Failed {
+                server: w.id,
+                message: "the robot left the field".into(),
+            });
+        };
+        track.add(s.time, p.position.z, p.up.z);
+        if track.time.is_some() {
+            break;
+        }
+        match track.lying_for(s.time) {
+            Some(t) if t > limit => break,
+            None if track.elapsed(s.time) > FALL_TIMEOUT => break,
+            _ => {}
+        }
+    }
+    w.keep(players);
+    let fall_s = match (track.lying_at, track.start) {
+        (Some(l), Some(s)) => l - s,
+        _ => f64::NAN,
+    };
+    Ok(vec![
+        f64::from(u8::from(track.time.is_some())),
+        track.time.unwrap_or(f64::NAN),
+        f64::from(track.lying_episodes),
+        fall_s,
+        track.max_z,
+        started.elapsed().as_secs_f64(),
+    ])
+}
+
+/// Success rate, median and worst time of the successful trials (`rows`:
+/// [`GETUP_COLUMNS`] values).
+pub fn outcome(rows: &[Vec<f64>]) -> (f64, Option<f64>, Option<f64>) {
+    let n = rows.len().max(1) as f64;
+    let mut times: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.first() == Some(&1.0))
+        .filter_map(|r| r.get(1).copied())
+        .filter(|t| t.is_finite())
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let median = (!times.is_empty()).then(|| {
+        let m = times.len() / 2;
+        if times.len() % 2 == 1 {
+            times[m]
+        } else {
+            0.5 * (times[m - 1] + times[m])
+        }
+    });
+    (times.len() as f64 / n, median, times.last().copied())
+}
+
+pub fn run_getup(a: GetUpArgs) -> ExitCode {
+    let Some(robot_type) = RobotType::new(a.robot_type) else {
+        return ExitCode::from(2);
+    };
+    if !(a.limit.is_finite() && a.limit > 0.0) {
+        error!("--limit must be a positive number of seconds");
+        return ExitCode::from(2);
+    }
+    let mut data = match PlayerData::load(&a.common.data) {
+        Ok(d) => d,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    data.order = Some(Order::Fall {
+        forward: a.side == FallSide::Front,
+    });
+    let Some(rt) = runtime() else {
+        return ExitCode::FAILURE;
+    };
+    let brains = data.brains();
+    let spec = PlayerSpec {
+        team: "nao3d".into(),
+        unum: 2,
+        robot_type,
+        side: Side::Left,
+        kind: PlayerKind::Ours,
+    };
+    let settings = ServerSettings {
+        binary: a.common.server_binary.clone(),
+        ..ServerSettings::default()
+    };
+    let bar = progress(a.trials, "getup");
+    let limit = a.limit;
+    let attempt = |mut w: Worker,
+                   _index: usize|
+     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
+        let (spec, brains) = (&spec, &brains);
+        Box::pin(async move {
+            let r = getup_attempt(&mut w, spec, brains, limit).await;
+            (w, r)
+        })
+    };
+    let run = rt.block_on(run_bench_attempts(
+        &settings, a.trials, a.servers, &bar, &attempt,
+    ));
+    bar.finish_and_clear();
+    let (rows, servers, wall) = match run {
+        Ok(r) => r,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let values: Vec<Vec<f64>> = rows.iter().map(|r| r.values.clone()).collect();
+    let (rate, median, worst) = outcome(&values);
+    let side = format!("{:?}", a.side).to_lowercase();
+    let report = BenchReport::new(
+        "getup",
+        serde_json::json!({
+            "type": a.robot_type, "side": side, "trials": a.trials, "limit": a.limit,
+            "success_rate": rate, "median_s": median, "worst_s": worst,
+        }),
+        &GETUP_COLUMNS,
+        rows,
+        servers,
+        wall,
+    );
+    let out = std::io::stdout();
+    let mut out = out.lock();
+    if report.write(&mut out, a.common.json).is_err() {
+        return ExitCode::FAILURE;
+    }
+    if !a.common.json {
+        use std::io::Write;
+        let s = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2} s"));
+        if writeln!(
+            out,
+            "type {} {side}: success {:.0} %, median {}, worst {} (successful trials)",
+            a.robot_type,
+            rate * 100.0,
+            s(median),
+            s(worst)
+        )
+        .is_err()
+        {
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn feed(t: &mut GetUpTrack, from: f64, to: f64, z: f64, up_z: f64) -> f64 {
+        let mut time = from;
+        while time < to - 1e-9 {
+            t.add(time, z, up_z);
+            time += 0.04;
+        }
+        time
+    }
+
+    #[test]
+    fn times_from_lying_to_the_start_of_stable_standing() {
+        let mut t = GetUpTrack::default();
+        let time = feed(&mut t, 0.0, 1.0, 0.36, 1.0); // standing, then
+        let time = feed(&mut t, time, 2.0, 0.08, 0.0); // lying from 1.0
+        assert_eq!(t.lying_at, Some(1.0));
+        let time = feed(&mut t, time, 2.6, 0.28, 0.9); // squatting: not yet
+        assert!(t.time.is_none());
+        let stood = time;
+        feed(&mut t, time, 3.5, 0.35, 0.99);
+        let got = t.time.unwrap();
+        assert!((got - (stood - 1.0)).abs() < 1e-9, "{got}");
+        assert_eq!(t.lying_episodes, 1);
+        assert!((t.max_z - 0.35).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_fall_back_during_the_rise_counts_and_restarts_the_hold() {
+        let mut t = GetUpTrack::default();
+        let time = feed(&mut t, 0.0, 0.5, 0.1, 0.0);
+        let time = feed(&mut t, time, 0.8, 0.34, 0.99); // up 0.3 s only
+        let time = feed(&mut t, time, 1.5, 0.1, 0.0); // down again
+        assert!(t.time.is_none());
+        assert_eq!(t.lying_episodes, 2);
+        // tilted too far: not standing even if high enough
+        let time = feed(&mut t, time, 2.5, 0.34, 0.8);
+        assert!(t.time.is_none());
+        feed(&mut t, time, 3.2, 0.34, 0.99);
+        assert!(t.time.is_some());
+    }
+
+    #[test]
+    fn outcome_counts_failures_and_takes_the_median_of_successes() {
+        let rows = vec![
+            vec![1.0, 1.0],
+            vec![0.0, f64::NAN],
+            vec![1.0, 3.0],
+            vec![1.0, 2.0],
+        ];
+        let (rate, median, worst) = outcome(&rows);
+        assert!((rate - 0.75).abs() < 1e-12);
+        assert_eq!(median, Some(2.0));
+        assert_eq!(worst, Some(3.0));
+        assert_eq!(outcome(&[vec![0.0, f64::NAN]]), (0.0, None, None));
+    }
+}
