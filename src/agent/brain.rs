@@ -396,6 +396,54 @@ mod tests {
     }
 
     #[test]
+    fn lying_face_down_hands_the_joints_to_fall_handling() {
+        let mut b = brain();
+        let mut out = String::new();
+        // upright and still: the skills keep the joints
+        for _ in 0..20 {
+            b.perceive(&parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))(GYR (n torso) (rt 0.00 0.00 0.00))(ACC (n torso) (a 0.00 0.00 9.81))(HJ (n llj4) (ax -40.00))").unwrap());
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(!b.is_handling_a_fall());
+        // the scene-frame reading of lying face down (protocol.md §4 note)
+        for _ in 0..40 {
+            b.perceive(&parse(b"(GYR (n torso) (rt 0.00 0.00 0.00))(ACC (n torso) (a 0.00 -9.81 0.30))(HJ (n llj4) (ax 0.00))").unwrap());
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(b.is_handling_a_fall());
+        assert!(
+            matches!(
+                b.fall.state,
+                GetUp::Rising {
+                    from: crate::skills::getup::RiseFrom::Front,
+                    ..
+                }
+            ),
+            "{:?}",
+            b.fall.state
+        );
+    }
+
+    #[test]
+    fn a_fall_order_tips_the_robot_over_once() {
+        let mut b = brain();
+        b.set_order(Order::Fall { forward: true });
+        b.perceive(
+            &parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))(HJ (n llj5) (ax 20.00))")
+                .unwrap(),
+        );
+        let mut out = String::new();
+        b.act(&mut out);
+        // the ankle drives toward the fall pose's 60 deg
+        assert!(out.contains("(lle5 ") && !out.contains("(lle5 0)"), "{out}");
+        // once fall handling has had the joints, the order is spent
+        b.fall.fell_on_order = true;
+        assert!(b.fall_handling(Order::Fall { forward: true }).is_none());
+    }
+
+    #[test]
     fn walks_only_outside_the_beam_modes() {
         let mut b = brain();
         b.set_order(Order::Walk(WalkCommand {

@@ -587,6 +587,8 @@ mod tests {
     fn builtin_motion_files_are_valid_and_end_standing() {
         let m = GetUpMotions::builtin().unwrap();
         let stand = crate::skills::stand::StandPose::builtin().targets();
+        // getup_back rolls onto the face and lies flat (getup_front rises
+        // from there); it is checked for validity and length only
         for motion in [&m.front, &m.back] {
             for t in RobotType::ALL {
                 let mut p = KeyframePlayer::start(motion, t, false);
@@ -602,7 +604,10 @@ mod tests {
                 let last = last.unwrap();
                 assert_eq!(last.progress, Progress::Finished);
                 // the get-ups end in the stand pose, the base of every skill
-                for j in JointId::ALL {
+                for j in JointId::ALL
+                    .into_iter()
+                    .filter(|_| motion.name != "getup_back")
+                {
                     if let (Some(a), Some(b)) = (last.targets[j], stand[j]) {
                         assert!((a - b).abs() < 1e-9, "{} {j:?}", motion.name);
                     }

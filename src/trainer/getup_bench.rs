@@ -65,12 +65,13 @@ pub struct GetUpArgs {
 }
 
 /// The get-up bench's columns.
-pub const GETUP_COLUMNS: [&str; 6] = [
+pub const GETUP_COLUMNS: [&str; 7] = [
     "success",
     "time_s",
     "lying_episodes",
     "fall_s",
     "max_z_m",
+    "min_forward_z",
     "wall_s",
 ];
 
@@ -91,12 +92,18 @@ pub struct GetUpTrack {
     pub time: Option<f64>,
     /// Highest torso centre after lying, m.
     pub max_z: f64,
+    /// Lowest z of the torso's forward axis after lying: -1 = it has been
+    /// face down (a roll from the back worked), +1 face up all along.
+    pub min_forward_z: f64,
 }
 
 impl GetUpTrack {
     /// Takes one sample: game time, torso centre height and the cosine of
     /// the tilt (the up axis' z).
     pub fn add(&mut self, time: f64, z: f64, up_z: f64) {
+        if self.start.is_none() {
+            self.min_forward_z = 1.0;
+        }
         self.start.get_or_insert(time);
         let lying = z < AgentPose::FALLEN_HEIGHT;
         if lying && !self.lying {
@@ -169,6 +176,9 @@ async fn getup_attempt(
             });
         };
         track.add(s.time, p.position.z, p.up.z);
+        if track.lying_at.is_some() && track.time.is_none() {
+            track.min_forward_z = track.min_forward_z.min(p.forward.z);
+        }
         if track.time.is_some() {
             break;
         }
@@ -189,6 +199,7 @@ async fn getup_attempt(
         f64::from(track.lying_episodes),
         fall_s,
         track.max_z,
+        track.min_forward_z,
         started.elapsed().as_secs_f64(),
     ])
 }
@@ -326,7 +337,7 @@ mod tests {
         let mut t = GetUpTrack::default();
         let time = feed(&mut t, 0.0, 1.0, 0.36, 1.0); // standing, then
         let time = feed(&mut t, time, 2.0, 0.08, 0.0); // lying from 1.0
-        assert_eq!(t.lying_at, Some(1.0));
+        assert!(t.lying_at.is_some_and(|l| (l - 1.0).abs() < 1e-9), "{t:?}");
         let time = feed(&mut t, time, 2.6, 0.28, 0.9); // squatting: not yet
         assert!(t.time.is_none());
         let stood = time;

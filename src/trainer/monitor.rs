@@ -198,6 +198,9 @@ pub struct AgentPose {
     /// The torso's up axis (local +z) in the global frame; `up.z` is the
     /// cosine of the torso's tilt from upright.
     pub up: Vector3<f64>,
+    /// The torso's forward axis (local +y) in the global frame; `forward.z`
+    /// tells face down (-1) from face up (+1) while lying.
+    pub forward: Vector3<f64>,
 }
 
 impl AgentPose {
@@ -406,6 +409,7 @@ impl MonitorState {
                     position: Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]),
                     yaw: m[(1, 1)].atan2(m[(0, 1)]),
                     up: Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
+                    forward: Vector3::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
                 })
             })
             .collect();
