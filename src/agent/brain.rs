@@ -41,6 +41,10 @@ pub struct Brain {
     fall: FallHandling,
 }
 
+/// Joint targets and feed-forward speeds (a keyframe motion's) that
+/// override the skills' for a cycle.
+type FallTargets = (Joints<Option<f64>>, Option<Joints<f64>>);
+
 /// Fall handling's part of the brain: the state machine, its motions and
 /// parameters, and the low-passed vertical it classifies the posture from.
 struct FallHandling {
@@ -234,10 +238,7 @@ impl Brain {
 
     /// One cycle of fall handling: the targets (and feed-forward speeds)
     /// that override the skills', or `None` when the skills own the joints.
-    fn fall_handling(
-        &mut self,
-        order: Order,
-    ) -> Option<(Joints<Option<f64>>, Option<Joints<f64>>)> {
+    fn fall_handling(&mut self, order: Order) -> Option<FallTargets> {
         let tilt = (self.fall.up.z / self.fall.up.norm().max(1e-9))
             .clamp(-1.0, 1.0)
             .acos();
