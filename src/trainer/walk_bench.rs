@@ -142,12 +142,7 @@ async fn walk_attempt(
 ) -> Result<Vec<f64>, TrialError> {
     let started = Instant::now();
     let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            50,
-        )
+        .prepare(std::slice::from_ref(spec), brains, Duration::from_secs(20), 50)
         .await?;
     w.monitor()
         .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
@@ -163,15 +158,10 @@ async fn walk_attempt(
                 message: "the robot left the field".into(),
             });
         };
-        track.add(
-            s.time,
-            p.position.x,
-            p.position.y,
-            p.yaw,
-            p.is_fallen(),
-            dir,
-        );
-        if track.fell || track.time >= a.seconds || (dir != [0.0, 0.0] && track.along >= a.distance)
+        track.add(s.time, p.position.x, p.position.y, p.yaw, p.is_fallen(), dir);
+        if track.fell
+            || track.time >= a.seconds
+            || (dir != [0.0, 0.0] && track.along >= a.distance)
         {
             break;
         }
