@@ -155,6 +155,10 @@ fn load_brain(
     let formation = BeamFormation::load(&data.join("formations/beam.toml")).map_err(|e| s(&e))?;
     let walk = WalkParameterSet::load(&data.join("params/walk.toml")).map_err(|e| s(&e))?;
     let kick = KickParameterSet::load(&data.join("params/kick.toml")).map_err(|e| s(&e))?;
+    let motions = nao3d::skills::getup::GetUpMotions::load(&data.join("motions"))
+        .map_err(|e| e.join("\n"))?;
+    let getup = nao3d::skills::getup::GetUpParams::load(&data.join("params/getup.toml"))
+        .map_err(|e| s(&e))?;
     let gains =
         JointControlGains::load(&data.join("params/joint_control.toml")).map_err(|e| s(&e))?;
     let walk_to = WalkToParams::load(&data.join("params/walk_to.toml")).map_err(|e| s(&e))?;
@@ -179,7 +183,8 @@ fn load_brain(
         .with_joint_control(gains)
         .with_walk_to(walk_to)
         .with_behaviour(behaviour)
-        .with_setplays(setplays))
+        .with_setplays(setplays)
+        .with_getup(motions, getup))
 }
 
 fn valid_team_name(name: &str) -> bool {

@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 
 use crate::protocol::{Action, Joints, Perception, RobotType, Side};
 use crate::setplay::bind::BoundSetplay;
+use crate::skills::getup::{GetUp, GetUpInput, GetUpMotions, GetUpParams, Posture};
 use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
 use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill};
@@ -60,6 +61,51 @@ pub struct Brain {
     world: World,
     /// The heading a [`Order::WalkStraight`] holds, team frame, rad.
     held_heading: Option<f64>,
+    /// Fall handling (skills::getup) and what it reads.
+    fall: FallHandling,
+}
+
+/// Joint targets and feed-forward speeds (a keyframe motion's) that
+/// override the skills' for a cycle.
+type FallTargets = (Joints<Option<f64>>, Option<Joints<f64>>);
+
+/// Fall handling's part of the brain: the state machine, its motions and
+/// parameters, and the low-passed vertical it classifies the posture from.
+struct FallHandling {
+    state: GetUp,
+    motions: GetUpMotions,
+    params: GetUpParams,
+    /// World up in the torso frame (x forward, y left, z up), low-passed
+    /// accelerometer, m/s². The world's `Body::acc` is already turned from
+    /// the scene's frame (x right, y forward) into the torso frame; the
+    /// low pass keeps the vertical and drops the shaking (the same filter
+    /// the get-ups were tuned with live, examples/motion_live).
+    up: Vector3<f64>,
+    /// An [`Order::Fall`] has made the robot fall (it falls once per order).
+    fell_on_order: bool,
+}
+
+impl FallHandling {
+    /// Weight of the newest accelerometer sample in [`Self::up`].
+    const UP_SMOOTHING: f64 = 0.2;
+
+    fn builtin() -> FallHandling {
+        // the crate's own copies are checked by skills::getup's tests
+        let motions = GetUpMotions::builtin().unwrap_or_else(|e| panic!("{e:?}"));
+        let params = toml::from_str(crate::skills::getup::DEFAULT_GETUP_TOML)
+            .unwrap_or_else(|e| panic!("params/getup.toml: {e}"));
+        FallHandling::new(motions, params)
+    }
+
+    fn new(motions: GetUpMotions, params: GetUpParams) -> FallHandling {
+        FallHandling {
+            state: GetUp::Idle,
+            motions,
+            params,
+            up: Vector3::new(0.0, 0.0, crate::world::body::GRAVITY),
+            fell_on_order: false,
+        }
+    }
 }
 
 impl Brain {
@@ -101,7 +147,20 @@ impl Brain {
                 side: None,
             }),
             held_heading: None,
+            fall: FallHandling::builtin(),
         }
+    }
+
+    /// Uses these get-up motions and parameters (from the data folder)
+    /// instead of the built-in copies.
+    pub fn with_getup(mut self, motions: GetUpMotions, params: GetUpParams) -> Brain {
+        self.fall = FallHandling::new(motions, params);
+        self
+    }
+
+    /// Whether fall handling owns the joints this cycle.
+    pub fn is_handling_a_fall(&self) -> bool {
+        self.fall.state.is_active()
     }
 
     /// Names our team, so that the world model tells teammates from
@@ -195,6 +254,10 @@ impl Brain {
 
     pub fn perceive(&mut self, p: &Perception<'_>) {
         self.world.update(p);
+        if p.accelerometer.is_some() {
+            let a = FallHandling::UP_SMOOTHING;
+            self.fall.up = self.fall.up * (1.0 - a) + self.world.body.acc * a;
+        }
         if p.gyro.is_some() {
             self.gyro = p.gyro;
         }
@@ -236,6 +299,39 @@ impl Brain {
         }
     }
 
+    /// One cycle of fall handling: the targets (and feed-forward speeds)
+    /// that override the skills', or `None` when the skills own the joints.
+    fn fall_handling(&mut self, order: Order) -> Option<FallTargets> {
+        let tilt = (self.fall.up.z / self.fall.up.norm().max(1e-9))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let body = BodyState {
+            angles: self.joint_angles,
+            torso_tilt: tilt,
+            angular_speed: self.gyro.map_or(0.0, |g| g.norm()),
+        };
+        let posture = Posture::classify(self.fall.up, &self.fall.params);
+        let input = GetUpInput {
+            posture,
+            body: &body,
+            robot_type: self.robot_type,
+            dt: crate::skills::joint_control::CYCLE,
+        };
+        let state = std::mem::replace(&mut self.fall.state, GetUp::Idle);
+        let (next, out) = state.step(&input, &self.fall.motions, &self.fall.params);
+        self.fall.state = next;
+        if let Some(step) = out {
+            self.fall.fell_on_order = true;
+            return Some((step.targets, Some(step.speeds)));
+        }
+        match order {
+            Order::Fall { forward } if !self.fall.fell_on_order && !self.beam_allowed() => {
+                Some((fall_pose(&self.stand, forward), None))
+            }
+            _ => None,
+        }
+    }
+
     fn beam_allowed(&self) -> bool {
         self.world.game.play_mode().is_some_and(|m| m.allows_beam())
     }
@@ -249,12 +345,21 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
-        let (targets, speeds) = match order {
+        // Fall handling (skills::getup): while falling or lying, the
+        // get-up's targets override every skill's; the walk stands meanwhile
+        // so that it starts from standing afterwards. An Order::Fall (get-up
+        // bench) first drives the joints into a fall, once.
+        let fall = self.fall_handling(order);
+        let (targets, speeds) = match (fall, order) {
+            (Some((targets, speeds)), _) => {
+                self.walk.step(WalkRequest::Stand, self.gyro);
+                (targets, speeds)
+            }
             // the kick behaviour approaches with the walk, then kicks
-            Order::Kick(k) if !self.beam_allowed() => {
+            (None, Order::Kick(k)) if !self.beam_allowed() => {
                 self.kick.step(&k, &self.world, &mut self.walk, self.gyro)
             }
-            _ => {
+            (None, _) => {
                 let (request, crouch) = self.dispatch(order);
                 let walk = self.walk.step(request, self.gyro);
                 match crouch {
@@ -391,6 +496,28 @@ fn kick_behaviour(
     ))
 }
 
+/// The stand pose with the ankles and hips driven so that the robot tips
+/// over forward (`forward`) or backward: the get-up bench's deliberate
+/// fall (the same push examples/motion_live used live).
+fn fall_pose(stand: &StandPose, forward: bool) -> Joints<Option<f64>> {
+    use crate::protocol::JointId;
+    let (ankle, hip) = if forward {
+        (60.0, 60.0)
+    } else {
+        (-45.0, -20.0)
+    };
+    let mut t = stand.targets();
+    for (j, deg) in [
+        (JointId::LeftAnklePitch, ankle),
+        (JointId::LeftHipPitch, hip),
+    ] {
+        let v: f64 = deg;
+        t[j] = Some(v.to_radians());
+        t[j.mirrored()] = Some(v.to_radians());
+    }
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -446,6 +573,54 @@ mod tests {
         // the knee bends (negative), the head is already at its target
         assert!(out.contains("(lle4 -"), "{out}");
         assert!(out.contains("(he1 0)"), "{out}");
+    }
+
+    #[test]
+    fn lying_face_down_hands_the_joints_to_fall_handling() {
+        let mut b = brain();
+        let mut out = String::new();
+        // upright and still: the skills keep the joints
+        for _ in 0..20 {
+            b.perceive(&parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))(GYR (n torso) (rt 0.00 0.00 0.00))(ACC (n torso) (a 0.00 0.00 9.81))(HJ (n llj4) (ax -40.00))").unwrap());
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(!b.is_handling_a_fall());
+        // the scene-frame reading of lying face down (protocol.md §4 note)
+        for _ in 0..40 {
+            b.perceive(&parse(b"(GYR (n torso) (rt 0.00 0.00 0.00))(ACC (n torso) (a 0.00 -9.81 0.30))(HJ (n llj4) (ax 0.00))").unwrap());
+            out.clear();
+            b.act(&mut out);
+        }
+        assert!(b.is_handling_a_fall());
+        assert!(
+            matches!(
+                b.fall.state,
+                GetUp::Rising {
+                    from: crate::skills::getup::RiseFrom::Front,
+                    ..
+                }
+            ),
+            "{:?}",
+            b.fall.state
+        );
+    }
+
+    #[test]
+    fn a_fall_order_tips_the_robot_over_once() {
+        let mut b = brain();
+        b.set_order(Order::Fall { forward: true });
+        b.perceive(
+            &parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))(HJ (n llj5) (ax 20.00))")
+                .unwrap(),
+        );
+        let mut out = String::new();
+        b.act(&mut out);
+        // the ankle drives toward the fall pose's 60 deg
+        assert!(out.contains("(lle5 ") && !out.contains("(lle5 0)"), "{out}");
+        // once fall handling has had the joints, the order is spent
+        b.fall.fell_on_order = true;
+        assert!(b.fall_handling(Order::Fall { forward: true }).is_none());
     }
 
     #[test]

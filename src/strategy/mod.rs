@@ -51,6 +51,9 @@ pub enum Order {
     Crouch,
     /// Approach the ball and kick it (skills::kick).
     Kick(KickOrder),
+    /// Fall over on purpose, forward or backward, then let fall handling
+    /// get up (the get-up bench): once per order.
+    Fall { forward: bool },
 }
 
 /// One cycle's decision.
