@@ -29,6 +29,9 @@ pub struct TrialArgs {
 pub enum TrialKind {
     /// Score a kick-off setplay definition by N attempts (eq. 4.2).
     Kickoff(KickoffArgs),
+    /// Score a walk parameter set: metres walked forward in S seconds from
+    /// standing, less a penalty for a fall.
+    Walk(super::walk_bench::WalkTrialArgs),
 }
 
 #[derive(Debug, Args)]
@@ -112,6 +115,7 @@ pub fn progress(n: usize, what: &str) -> indicatif::ProgressBar {
 pub fn run_trial(args: TrialArgs) -> ExitCode {
     match args.what {
         TrialKind::Kickoff(a) => run_kickoff(a),
+        TrialKind::Walk(a) => super::walk_bench::run_walk_trial(a),
     }
 }
 

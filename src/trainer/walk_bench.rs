@@ -61,6 +61,59 @@ pub struct WalkArgs {
     pub common: CommonArgs,
 }
 
+/// `nao3d trial walk`: scores a walk parameter set (a file in the format of
+/// `params/walk.toml`) by the distance walked forward in `--seconds` from
+/// standing, minus `FALL_PENALTY` metres for a fall (issue 6's fitness).
+#[derive(Debug, Args)]
+pub struct WalkTrialArgs {
+    /// The walk parameter set to score (the format of params/walk.toml).
+    #[arg(long)]
+    pub definition: std::path::PathBuf,
+    /// Robot type, 0..=4.
+    #[arg(long = "type", value_parser = clap::value_parser!(u8).range(0..=4), default_value_t = 0)]
+    pub robot_type: u8,
+    /// Game seconds a trial walks.
+    #[arg(long, default_value_t = 10.0)]
+    pub seconds: f64,
+    #[arg(long, default_value_t = 5)]
+    pub trials: usize,
+    #[arg(long, default_value_t = 1)]
+    pub servers: usize,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// Metres taken off the fitness of a trial that ends in a fall.
+pub const FALL_PENALTY: f64 = 5.0;
+
+/// The walk trial's fitness from one bench row (`WALK_COLUMNS` order).
+pub fn walk_fitness(row: &[f64]) -> f64 {
+    let (fell, along) = (row[0] > 0.5, row[2]);
+    along - if fell { FALL_PENALTY } else { 0.0 }
+}
+
+/// Runs `nao3d trial walk`.
+pub fn run_walk_trial(t: WalkTrialArgs) -> ExitCode {
+    let set = match crate::skills::walk::WalkParameterSet::load(&t.definition) {
+        Ok(s) => s,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let a = WalkArgs {
+        robot_type: t.robot_type,
+        direction: WalkDirection::Forward,
+        speed: 10.0,
+        distance: f64::INFINITY,
+        seconds: t.seconds,
+        trials: t.trials,
+        servers: t.servers,
+        common: t.common,
+    };
+    run_walk_with(a, Some(set), "trial walk")
+}
+
 /// The walk bench's columns.
 pub const WALK_COLUMNS: [&str; 7] = [
     "fell",
@@ -294,10 +347,18 @@ async fn walk_attempt(
 }
 
 pub fn run_walk(a: WalkArgs) -> ExitCode {
+    run_walk_with(a, None, "walk")
+}
+
+fn run_walk_with(
+    a: WalkArgs,
+    walk: Option<crate::skills::walk::WalkParameterSet>,
+    name: &str,
+) -> ExitCode {
     let Some(robot_type) = RobotType::new(a.robot_type) else {
         return ExitCode::from(2);
     };
-    if !(a.speed.is_finite() && a.distance > 0.0 && a.seconds > 0.0) {
+    if !(a.speed.is_finite() && a.distance > 0.0 && a.seconds > 0.0 && a.seconds.is_finite()) {
         error!("--speed, --distance and --seconds must be positive numbers");
         return ExitCode::from(2);
     }
@@ -308,6 +369,9 @@ pub fn run_walk(a: WalkArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(w) = walk {
+        data.walk = w;
+    }
     let (order, dir) = walk_order(a.direction, a.speed);
     let pose_mode = a.direction == WalkDirection::Pose;
     let start = data.formation.position(2).map_or([-9.0, -3.0, 0.0], |b| {
@@ -371,15 +435,30 @@ pub fn run_walk(a: WalkArgs) -> ExitCode {
         &settings, a.trials, a.servers, &bar, &attempt,
     ));
     bar.finish_and_clear();
-    let (rows, servers, wall) = match run {
+    let (mut rows, servers, wall) = match run {
         Ok(r) => r,
         Err(e) => {
             error!("{e}");
             return ExitCode::FAILURE;
         }
     };
+    let trial = name != "walk";
+    if trial {
+        for r in &mut rows {
+            let f = walk_fitness(&r.values);
+            r.values.insert(0, f);
+        }
+    }
+    let mut columns: Vec<&str> = if pose_mode {
+        POSE_COLUMNS.to_vec()
+    } else {
+        WALK_COLUMNS.to_vec()
+    };
+    if trial {
+        columns.insert(0, "fitness");
+    }
     let report = BenchReport::new(
-        "walk",
+        name,
         serde_json::json!({
             "type": a.robot_type, "direction": format!("{:?}", a.direction).to_lowercase(),
             "speed": a.speed, "distance": a.distance, "seconds": a.seconds, "trials": a.trials,
@@ -443,6 +522,15 @@ mod tests {
         assert_eq!(
             pose_target([0.0, 0.0, 0.0], 5),
             pose_target([0.0, 0.0, 0.0], 5)
+        );
+    }
+
+    #[test]
+    fn walk_fitness_is_distance_less_the_fall_penalty() {
+        assert_eq!(walk_fitness(&[0.0, 0.5, 4.0, 0.1, 0.0, 10.0, 1.0]), 4.0);
+        assert_eq!(
+            walk_fitness(&[1.0, 0.5, 4.0, 0.1, 0.0, 6.0, 1.0]),
+            4.0 - FALL_PENALTY
         );
     }
 
