@@ -186,6 +186,27 @@ pub async fn run_bench_attempts<'a>(
     Ok((run.results, run.servers, run.wall_seconds))
 }
 
+/// The one robot a single-player bench fields: our unum 2 on the left,
+/// beaming to its kick-off place.
+pub fn bench_player(robot_type: RobotType) -> PlayerSpec {
+    PlayerSpec {
+        team: "nao3d".into(),
+        unum: 2,
+        robot_type,
+        side: Side::Left,
+        kind: PlayerKind::Ours,
+    }
+}
+
+/// The local servers a bench starts (the default job settings, with the
+/// binary the command line names).
+pub fn bench_servers(common: &CommonArgs) -> ServerSettings {
+    ServerSettings {
+        binary: common.server_binary.clone(),
+        ..ServerSettings::default()
+    }
+}
+
 /// The stand bench's columns.
 pub const STAND_COLUMNS: [&str; 6] = [
     "fell",
@@ -277,17 +298,8 @@ fn run_stand(a: StandArgs) -> ExitCode {
         return ExitCode::FAILURE;
     };
     let brains = data.brains();
-    let spec = PlayerSpec {
-        team: "nao3d".into(),
-        unum: 2,
-        robot_type,
-        side: Side::Left,
-        kind: PlayerKind::Ours,
-    };
-    let settings = ServerSettings {
-        binary: a.common.server_binary.clone(),
-        ..ServerSettings::default()
-    };
+    let spec = bench_player(robot_type);
+    let settings = bench_servers(&a.common);
     let bar = progress(a.trials, "stand");
     let seconds = a.seconds;
     let attempt = |mut w: Worker,

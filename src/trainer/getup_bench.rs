@@ -19,13 +19,12 @@ use clap::{Args, ValueEnum};
 use futures_util::future::LocalBoxFuture;
 use tracing::error;
 
-use super::bench::{run_bench_attempts, BenchReport};
+use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
 use super::cli::{progress, runtime, CommonArgs};
 use super::monitor::{AgentPose, PlayMode, TrainerCommand};
-use super::players::{BrainFactory, PlayerData, PlayerKind, PlayerSpec};
-use super::server::ServerSettings;
+use super::players::{BrainFactory, PlayerData, PlayerSpec};
 use super::trial::{TrialError, Worker};
-use crate::protocol::{RobotType, Side};
+use crate::protocol::RobotType;
 use crate::strategy::Order;
 
 /// Torso centre height over which the robot may count as standing, m (the
@@ -248,17 +247,8 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         return ExitCode::FAILURE;
     };
     let brains = data.brains();
-    let spec = PlayerSpec {
-        team: "nao3d".into(),
-        unum: 2,
-        robot_type,
-        side: Side::Left,
-        kind: PlayerKind::Ours,
-    };
-    let settings = ServerSettings {
-        binary: a.common.server_binary.clone(),
-        ..ServerSettings::default()
-    };
+    let spec = bench_player(robot_type);
+    let settings = bench_servers(&a.common);
     let bar = progress(a.trials, "getup");
     let limit = a.limit;
     let attempt = |mut w: Worker,

@@ -15,13 +15,12 @@ use clap::{Args, ValueEnum};
 use futures_util::future::LocalBoxFuture;
 use tracing::error;
 
-use super::bench::{run_bench_attempts, BenchReport};
+use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
 use super::cli::{progress, runtime, CommonArgs};
 use super::monitor::{PlayMode, TrainerCommand};
-use super::players::{BrainFactory, PlayerData, PlayerKind, PlayerSpec};
-use super::server::ServerSettings;
+use super::players::{BrainFactory, PlayerData, PlayerSpec};
 use super::trial::{TrialError, Worker};
-use crate::protocol::{RobotType, Side};
+use crate::protocol::RobotType;
 use crate::skills::walk::{Pose2, WalkCommand};
 use crate::strategy::Order;
 
@@ -406,17 +405,8 @@ fn run_walk_with(
     } else {
         data.brains()
     };
-    let spec = PlayerSpec {
-        team: "nao3d".into(),
-        unum: 2,
-        robot_type,
-        side: Side::Left,
-        kind: PlayerKind::Ours,
-    };
-    let settings = ServerSettings {
-        binary: a.common.server_binary.clone(),
-        ..ServerSettings::default()
-    };
+    let spec = bench_player(robot_type);
+    let settings = bench_servers(&a.common);
     let bar = progress(a.trials, "walk");
     let attempt = |mut w: Worker,
                    _index: usize|
