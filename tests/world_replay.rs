@@ -12,8 +12,11 @@
 //! `fixtures` runs on the trimmed copies in tests/fixtures; `full_recordings`
 //! on ../shared/recordings when that folder exists.
 
-use std::path::{Path, PathBuf};
+mod common;
 
+use std::path::Path;
+
+use common::recording_dirs;
 use serde_json::Value;
 
 #[derive(Default)]
@@ -145,26 +148,6 @@ fn score(dir: &Path, f: &mut Figures) -> String {
     summary
 }
 
-fn recording_dirs(root: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().is_some_and(|n| n == "server.sexp") {
-                out.push(d.clone());
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
 fn assert_targets(root: &Path) {
     let mut f = Figures::default();
     let dirs = recording_dirs(root);
@@ -192,22 +175,21 @@ fn assert_targets(root: &Path) {
 
 #[test]
 fn fixtures() {
-    assert_targets(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures"));
+    assert_targets(&common::fixtures());
 }
 
 #[test]
 fn full_recordings() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/recordings");
-    if !root.is_dir() {
+    let Some(root) = common::shared_recordings() else {
         println!("skipped: ../shared/recordings not found");
         return;
-    }
+    };
     assert_targets(&root);
 }
 
 #[test]
 fn replay_prints_the_schema_on_every_line() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ut_2_t0");
+    let dir = common::fixtures().join("ut_2_t0");
     let mut out = Vec::new();
     let summary = nao3d::agent::replay::replay(&dir, &mut out).expect("replay runs");
     let text = String::from_utf8(out).expect("utf8");

@@ -1,11 +1,15 @@
 //! `nao3d bench`: skill benches on local sync-mode servers, on one shared
-//! harness: attempts spread over `--servers K` workers
-//! ([`super::trial::run_attempts`]), one row a trial, a summary (mean, sd,
-//! min, max) per column, a table or `--json`, a progress bar on stderr.
+//! runner. A single-robot bench is only its trial logic: a [`RobotBench`]
+//! (name, columns, settings, how a trial starts) and a [`RobotTrack`] (what
+//! one trial measures from the monitor's samples). [`run_robot_bench`] does
+//! the rest: the runtime, the servers (`--servers K` workers over
+//! [`super::trial::run_attempts`]), fielding a fresh robot per trial
+//! ([`Worker::prepare`]), PlayOn, feeding the samples, the progress bar on
+//! stderr, one row a trial with its wall seconds, a summary (mean, sd, min,
+//! max) per column, and the table or `--json` on stdout.
 //!
-//! Today's bench is `stand` (the pose every skill starts from). The walk,
-//! get-up and kick benches come with their skills, written against
-//! [`BenchReport`] and [`run_bench_attempts`].
+//! The benches on it: `stand` (here), `walk` and `trial walk`
+//! ([`super::walk_bench`]), `getup` ([`super::getup_bench`]).
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -17,7 +21,7 @@ use serde::Serialize;
 use tracing::error;
 
 use super::cli::{progress, runtime, CommonArgs};
-use super::monitor::{PlayMode, TrainerCommand};
+use super::monitor::{AgentPose, PlayMode, Snapshot, TrainerCommand};
 use super::players::{BrainFactory, PlayerData, PlayerKind, PlayerSpec};
 use super::report::Summary;
 use super::server::ServerSettings;
@@ -80,7 +84,6 @@ pub struct BenchReport {
     pub servers: usize,
     pub wall_seconds: f64,
 }
-
 impl BenchReport {
     pub fn new(
         bench: &str,
@@ -155,35 +158,183 @@ impl BenchReport {
     }
 }
 
-/// Runs a bench's attempts with a progress bar; `attempt` measures one
-/// trial on a worker and returns its row's values.
-pub async fn run_bench_attempts<'a>(
-    settings: &ServerSettings,
-    trials: usize,
-    servers: usize,
-    bar: &indicatif::ProgressBar,
-    attempt: &'a Attempt<'a, Vec<f64>>,
-) -> Result<(Vec<BenchRow>, usize, f64), TrialError> {
-    // the worker id travels with the row: wrap each attempt
-    let wrapped =
-        |w: Worker, index: usize| -> LocalBoxFuture<'a, (Worker, Result<BenchRow, TrialError>)> {
-            let server = w.id;
-            let fut = attempt(w, index);
-            Box::pin(async move {
-                let (w, r) = fut.await;
-                (
-                    w,
-                    r.map(|values| BenchRow {
-                        trial: index,
-                        server,
-                        values,
-                    }),
-                )
-            })
+/// What one trial of a single-robot bench measures: it sees the monitor's
+/// samples while play is on and the robot is on the field, and says when the
+/// trial is over.
+pub trait RobotTrack {
+    /// Takes one sample (`robot`: the bench robot's torso in `s`); `true`
+    /// once the trial is over.
+    fn add(&mut self, s: &Snapshot, robot: &AgentPose) -> bool;
+    /// The trial's row, in the order of [`RobotBench::columns`] (the runner
+    /// appends `wall_s`).
+    fn values(&self) -> Vec<f64>;
+}
+
+/// A single-robot bench: its trial logic, for [`run_robot_bench`].
+pub trait RobotBench {
+    type Track: RobotTrack;
+    /// The report's `bench` and the progress bar's prefix.
+    fn name(&self) -> &str;
+    /// The row's columns, without the `wall_s` the runner appends.
+    fn columns(&self) -> Vec<&'static str>;
+    /// What it ran with, for the table's title and the JSON; it sees the
+    /// rows, for figures over all trials (a success rate, a median).
+    fn settings(&self, rows: &[BenchRow]) -> serde_json::Value;
+    /// Monitor updates (2 cycles each) to wait after the robot joined, for
+    /// it to beam and settle.
+    fn settle_updates(&self) -> u32 {
+        50
+    }
+    /// The trainer commands that start trial `index`, sent once the robot
+    /// has settled (`last`: the newest monitor sample then). Default: play
+    /// on, nothing else moves the robot.
+    fn start(&self, _index: usize, _last: Option<&Snapshot>) -> Vec<TrainerCommand> {
+        vec![TrainerCommand::PlayMode(PlayMode::PlayOn)]
+    }
+    /// A fresh track for trial `index`.
+    fn track(&self, index: usize) -> Self::Track;
+    /// Lines printed after the table (not with `--json`).
+    fn footer(&self, _report: &BenchReport) -> Option<String> {
+        None
+    }
+}
+
+/// How many trials of which robot a bench runs, and where.
+#[derive(Debug, Clone)]
+pub struct BenchRun<'a> {
+    pub robot_type: RobotType,
+    pub trials: usize,
+    pub servers: usize,
+    pub common: &'a CommonArgs,
+}
+
+/// The column the runner appends to every row: wall seconds of the trial,
+/// fielding and settling included.
+pub const WALL_COLUMN: &str = "wall_s";
+
+/// Reads the players' data files of `--data`, or logs why not (exit code 2).
+pub fn load_player_data(common: &CommonArgs) -> Result<PlayerData, ExitCode> {
+    PlayerData::load(&common.data).map_err(|e| {
+        error!("{e}");
+        ExitCode::from(2)
+    })
+}
+
+/// One trial: a fresh robot beams and settles, the bench's start commands
+/// go out, then every sample in PlayOn goes to the track until it is done.
+async fn robot_attempt<B: RobotBench>(
+    w: &mut Worker,
+    bench: &B,
+    spec: &PlayerSpec,
+    brains: &BrainFactory,
+    index: usize,
+) -> Result<Vec<f64>, TrialError> {
+    let started = Instant::now();
+    let players = w
+        .prepare(
+            std::slice::from_ref(spec),
+            brains,
+            Duration::from_secs(20),
+            bench.settle_updates(),
+        )
+        .await?;
+    let start = bench.start(index, w.monitor().last());
+    w.monitor().send(&start)?;
+    let mut track = bench.track(index);
+    loop {
+        let s = w.monitor().next().await?;
+        if s.play_mode != Some(PlayMode::PlayOn) {
+            continue;
+        }
+        let Some(robot) = s.agent(spec.side, spec.unum) else {
+            return Err(TrialError::Failed {
+                server: w.id,
+                message: "the robot left the field".into(),
+            });
         };
+        if track.add(&s, robot) {
+            break;
+        }
+    }
+    w.keep(players);
+    let mut values = track.values();
+    values.push(started.elapsed().as_secs_f64());
+    Ok(values)
+}
+
+/// Measures the rows of `bench` (no output).
+pub async fn measure_robot_bench<B: RobotBench>(
+    bench: &B,
+    run: &BenchRun<'_>,
+    brains: &BrainFactory,
+    bar: &indicatif::ProgressBar,
+) -> Result<BenchReport, TrialError> {
+    let spec = bench_player(run.robot_type);
+    let settings = bench_servers(run.common);
+    let attempt = |mut w: Worker,
+                   index: usize|
+     -> LocalBoxFuture<'_, (Worker, Result<BenchRow, TrialError>)> {
+        let spec = &spec;
+        Box::pin(async move {
+            let r = robot_attempt(&mut w, bench, spec, brains, index).await;
+            let server = w.id;
+            let row = r.map(|values| BenchRow {
+                trial: index,
+                server,
+                values,
+            });
+            (w, row)
+        })
+    };
+    let attempt: &Attempt<'_, BenchRow> = &attempt;
     let on = |_: &BenchRow| bar.inc(1);
-    let run = run_attempts(settings, trials, servers, &wrapped, &on).await?;
-    Ok((run.results, run.servers, run.wall_seconds))
+    let done = run_attempts(&settings, run.trials, run.servers, attempt, &on).await?;
+    let mut columns = bench.columns();
+    columns.push(WALL_COLUMN);
+    Ok(BenchReport::new(
+        bench.name(),
+        bench.settings(&done.results),
+        &columns,
+        done.results,
+        done.servers,
+        done.wall_seconds,
+    ))
+}
+
+/// Runs a single-robot bench as a command: `run.trials` trials of
+/// `bench`'s robot, played by `brains`, with a progress bar; prints the
+/// table (and the bench's footer) or `--json`.
+pub fn run_robot_bench<B: RobotBench>(
+    bench: &B,
+    run: &BenchRun<'_>,
+    brains: &BrainFactory,
+) -> ExitCode {
+    let Some(rt) = runtime() else {
+        return ExitCode::FAILURE;
+    };
+    let bar = progress(run.trials, bench.name());
+    let measured = rt.block_on(measure_robot_bench(bench, run, brains, &bar));
+    bar.finish_and_clear();
+    let report = match measured {
+        Ok(r) => r,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let out = std::io::stdout();
+    let mut out = out.lock();
+    if report.write(&mut out, run.common.json).is_err() {
+        return ExitCode::FAILURE;
+    }
+    if !run.common.json {
+        if let Some(text) = bench.footer(&report) {
+            if writeln!(out, "{text}").is_err() {
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 /// The one robot a single-player bench fields: our unum 2 on the left,
@@ -207,71 +358,92 @@ pub fn bench_servers(common: &CommonArgs) -> ServerSettings {
     }
 }
 
-/// The stand bench's columns.
-pub const STAND_COLUMNS: [&str; 6] = [
-    "fell",
-    "min_z_m",
-    "mean_z_m",
-    "final_z_m",
-    "max_tilt_deg",
-    "wall_s",
-];
-
-/// One stand trial: a fresh player beams, settles, then play goes on for
+/// `nao3d bench stand`: a fresh robot beams, settles, then play goes on for
 /// `seconds` of game time while the monitor records the torso.
-pub async fn stand_attempt(
-    w: &mut Worker,
-    spec: &PlayerSpec,
-    brains: &BrainFactory,
+pub struct StandBench {
+    pub robot_type: u8,
+    pub seconds: f64,
+    pub trials: usize,
+}
+
+/// The stand bench's columns (the runner appends `wall_s`).
+pub const STAND_COLUMNS: [&str; 5] = ["fell", "min_z_m", "mean_z_m", "final_z_m", "max_tilt_deg"];
+
+/// One stand trial: falls, torso height and tilt over `seconds` of play.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StandTrack {
     seconds: f64,
-) -> Result<Vec<f64>, TrialError> {
-    let started = Instant::now();
-    let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            25,
-        )
-        .await?;
-    // PlayOn lets the game clock run; nothing else moves the robot
-    w.monitor()
-        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
-    let (mut fell, mut min_z, mut sum_z, mut n, mut max_tilt) =
-        (false, f64::INFINITY, 0.0, 0u32, 0.0f64);
-    let last_z;
-    let mut t0 = None;
-    loop {
-        let s = w.monitor().next().await?;
-        if s.play_mode != Some(PlayMode::PlayOn) {
-            continue;
-        }
-        let start = *t0.get_or_insert(s.time);
-        let Some(a) = s.agent(spec.side, spec.unum) else {
-            return Err(TrialError::Failed {
-                server: w.id,
-                message: "the robot left the field".into(),
-            });
-        };
-        fell |= a.is_fallen();
-        min_z = min_z.min(a.position.z);
-        sum_z += a.position.z;
-        n += 1;
-        max_tilt = max_tilt.max(a.up.z.clamp(-1.0, 1.0).acos().to_degrees());
-        if s.time - start >= seconds {
-            last_z = a.position.z;
-            break;
+    t0: Option<f64>,
+    fell: bool,
+    min_z: f64,
+    sum_z: f64,
+    n: u32,
+    last_z: f64,
+    max_tilt: f64,
+}
+
+impl StandTrack {
+    pub fn new(seconds: f64) -> StandTrack {
+        StandTrack {
+            seconds,
+            t0: None,
+            fell: false,
+            min_z: f64::INFINITY,
+            sum_z: 0.0,
+            n: 0,
+            last_z: f64::NAN,
+            max_tilt: 0.0,
         }
     }
-    w.keep(players);
-    Ok(vec![
-        f64::from(u8::from(fell)),
-        min_z,
-        sum_z / f64::from(n.max(1)),
-        last_z,
-        max_tilt,
-        started.elapsed().as_secs_f64(),
-    ])
+}
+
+impl RobotTrack for StandTrack {
+    fn add(&mut self, s: &Snapshot, a: &AgentPose) -> bool {
+        let start = *self.t0.get_or_insert(s.time);
+        self.fell |= a.is_fallen();
+        self.min_z = self.min_z.min(a.position.z);
+        self.sum_z += a.position.z;
+        self.n += 1;
+        self.last_z = a.position.z;
+        self.max_tilt = self
+            .max_tilt
+            .max(a.up.z.clamp(-1.0, 1.0).acos().to_degrees());
+        s.time - start >= self.seconds
+    }
+
+    fn values(&self) -> Vec<f64> {
+        vec![
+            f64::from(u8::from(self.fell)),
+            self.min_z,
+            self.sum_z / f64::from(self.n.max(1)),
+            self.last_z,
+            self.max_tilt,
+        ]
+    }
+}
+
+impl RobotBench for StandBench {
+    type Track = StandTrack;
+
+    fn name(&self) -> &str {
+        "stand"
+    }
+
+    fn columns(&self) -> Vec<&'static str> {
+        STAND_COLUMNS.to_vec()
+    }
+
+    fn settings(&self, _rows: &[BenchRow]) -> serde_json::Value {
+        serde_json::json!({"type": self.robot_type, "seconds": self.seconds, "trials": self.trials})
+    }
+
+    fn settle_updates(&self) -> u32 {
+        25
+    }
+
+    fn track(&self, _index: usize) -> StandTrack {
+        StandTrack::new(self.seconds)
+    }
 }
 
 pub fn run_bench(a: BenchArgs) -> ExitCode {
@@ -287,54 +459,22 @@ fn run_stand(a: StandArgs) -> ExitCode {
         error!("--type 0..4 and a positive --seconds, please");
         return ExitCode::from(2);
     };
-    let data = match PlayerData::load(&a.common.data) {
+    let data = match load_player_data(&a.common) {
         Ok(d) => d,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
-    let Some(rt) = runtime() else {
-        return ExitCode::FAILURE;
+    let bench = StandBench {
+        robot_type: a.robot_type,
+        seconds: a.seconds,
+        trials: a.trials,
     };
-    let brains = data.brains();
-    let spec = bench_player(robot_type);
-    let settings = bench_servers(&a.common);
-    let bar = progress(a.trials, "stand");
-    let seconds = a.seconds;
-    let attempt = |mut w: Worker,
-                   _index: usize|
-     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
-        let (spec, brains) = (&spec, &brains);
-        Box::pin(async move {
-            let r = stand_attempt(&mut w, spec, brains, seconds).await;
-            (w, r)
-        })
+    let run = BenchRun {
+        robot_type,
+        trials: a.trials,
+        servers: a.servers,
+        common: &a.common,
     };
-    let run = rt.block_on(run_bench_attempts(
-        &settings, a.trials, a.servers, &bar, &attempt,
-    ));
-    bar.finish_and_clear();
-    let (rows, servers, wall) = match run {
-        Ok(r) => r,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let report = BenchReport::new(
-        "stand",
-        serde_json::json!({"type": a.robot_type, "seconds": a.seconds, "trials": a.trials}),
-        &STAND_COLUMNS,
-        rows,
-        servers,
-        wall,
-    );
-    let out = std::io::stdout();
-    if report.write(&mut out.lock(), a.common.json).is_err() {
-        return ExitCode::FAILURE;
-    }
-    ExitCode::SUCCESS
+    run_robot_bench(&bench, &run, &data.brains())
 }
 
 #[cfg(test)]
@@ -367,5 +507,53 @@ mod tests {
         r.write(&mut out, true).unwrap();
         let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
         assert_eq!(v["rows"][1]["values"][0], 1.0);
+    }
+
+    fn sample(time: f64, z: f64, up_z: f64) -> (Snapshot, AgentPose) {
+        let a = AgentPose {
+            side: Some(Side::Left),
+            unum: Some(2),
+            robot_type: Some(0),
+            position: nalgebra::Vector3::new(0.0, 0.0, z),
+            yaw: 0.0,
+            up: nalgebra::Vector3::new((1.0 - up_z * up_z).sqrt(), 0.0, up_z),
+            forward: nalgebra::Vector3::new(0.0, 1.0, 0.0),
+        };
+        let s = Snapshot {
+            sequence: 0,
+            full: true,
+            time,
+            half: Some(1),
+            play_mode: Some(PlayMode::PlayOn),
+            score: Default::default(),
+            team_left: None,
+            team_right: None,
+            ball: None,
+            agents: vec![a],
+            new_fouls: Vec::new(),
+        };
+        (s, a)
+    }
+
+    #[test]
+    fn stand_track_ends_after_its_seconds_and_sees_a_fall() {
+        let mut t = StandTrack::new(1.0);
+        let mut done = false;
+        for k in 0..10 {
+            let z = if k == 5 { 0.2 } else { 0.36 };
+            let (s, a) = sample(3.0 + f64::from(k) * 0.04, z, 0.5);
+            done = t.add(&s, &a);
+        }
+        assert!(!done, "0.36 s of 1 s");
+        let (s, a) = sample(4.0, 0.34, 1.0);
+        assert!(t.add(&s, &a));
+        let v = t.values();
+        assert_eq!(v.len(), STAND_COLUMNS.len());
+        assert_eq!(v[0], 1.0);
+        assert!(
+            (v[1] - 0.2).abs() < 1e-12 && (v[3] - 0.34).abs() < 1e-12,
+            "{v:?}"
+        );
+        assert!((v[4] - 60.0).abs() < 1e-9, "{v:?}");
     }
 }

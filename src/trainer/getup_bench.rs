@@ -13,17 +13,15 @@
 //! [`STAND_HOLD`] without a break, timed from the start of that stretch.
 
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
-use futures_util::future::LocalBoxFuture;
 use tracing::error;
 
-use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
-use super::cli::{progress, runtime, CommonArgs};
-use super::monitor::{AgentPose, PlayMode, TrainerCommand};
-use super::players::{BrainFactory, PlayerData, PlayerSpec};
-use super::trial::{TrialError, Worker};
+use super::bench::{
+    load_player_data, run_robot_bench, BenchReport, BenchRow, BenchRun, RobotBench, RobotTrack,
+};
+use super::cli::CommonArgs;
+use super::monitor::{AgentPose, Snapshot};
 use crate::protocol::RobotType;
 use crate::strategy::Order;
 
@@ -63,15 +61,14 @@ pub struct GetUpArgs {
     pub common: CommonArgs,
 }
 
-/// The get-up bench's columns.
-pub const GETUP_COLUMNS: [&str; 7] = [
+/// The get-up bench's columns (the runner appends `wall_s`).
+pub const GETUP_COLUMNS: [&str; 6] = [
     "success",
     "time_s",
     "lying_episodes",
     "fall_s",
     "max_z_m",
     "min_forward_z",
-    "wall_s",
 ];
 
 /// One get-up trial, measured from monitor samples.
@@ -145,62 +142,101 @@ impl GetUpTrack {
 /// game s.
 const FALL_TIMEOUT: f64 = 5.0;
 
-async fn getup_attempt(
-    w: &mut Worker,
-    spec: &PlayerSpec,
-    brains: &BrainFactory,
-    limit: f64,
-) -> Result<Vec<f64>, TrialError> {
-    let started = Instant::now();
-    let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            50,
-        )
-        .await?;
-    w.monitor()
-        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
-    let mut track = GetUpTrack::default();
-    loop {
-        let s = w.monitor().next().await?;
-        if s.play_mode != Some(PlayMode::PlayOn) {
-            continue;
-        }
-        let Some(p) = s.agent(spec.side, spec.unum) else {
-            return Err(TrialError::Failed {
-                server: w.id,
-                message: "the robot left the field".into(),
-            });
-        };
+/// One get-up trial: the [`GetUpTrack`] until the robot stood, lay longer
+/// than `limit`, or did not fall within [`FALL_TIMEOUT`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GetUpTrial {
+    pub track: GetUpTrack,
+    pub limit: f64,
+}
+
+impl RobotTrack for GetUpTrial {
+    fn add(&mut self, s: &Snapshot, p: &AgentPose) -> bool {
+        let track = &mut self.track;
         track.add(s.time, p.position.z, p.up.z);
         if track.lying_at.is_some() && track.time.is_none() {
             track.min_forward_z = track.min_forward_z.min(p.forward.z);
         }
         if track.time.is_some() {
-            break;
+            return true;
         }
         match track.lying_for(s.time) {
-            Some(t) if t > limit => break,
-            None if track.elapsed(s.time) > FALL_TIMEOUT => break,
-            _ => {}
+            Some(t) => t > self.limit,
+            None => track.elapsed(s.time) > FALL_TIMEOUT,
         }
     }
-    w.keep(players);
-    let fall_s = match (track.lying_at, track.start) {
-        (Some(l), Some(s)) => l - s,
-        _ => f64::NAN,
-    };
-    Ok(vec![
-        f64::from(u8::from(track.time.is_some())),
-        track.time.unwrap_or(f64::NAN),
-        f64::from(track.lying_episodes),
-        fall_s,
-        track.max_z,
-        track.min_forward_z,
-        started.elapsed().as_secs_f64(),
-    ])
+
+    fn values(&self) -> Vec<f64> {
+        let track = &self.track;
+        let fall_s = match (track.lying_at, track.start) {
+            (Some(l), Some(s)) => l - s,
+            _ => f64::NAN,
+        };
+        vec![
+            f64::from(u8::from(track.time.is_some())),
+            track.time.unwrap_or(f64::NAN),
+            f64::from(track.lying_episodes),
+            fall_s,
+            track.max_z,
+            track.min_forward_z,
+        ]
+    }
+}
+
+/// `nao3d bench getup`.
+pub struct GetUpBench {
+    pub robot_type: u8,
+    pub side: FallSide,
+    pub trials: usize,
+    pub limit: f64,
+}
+
+impl GetUpBench {
+    fn side_name(&self) -> String {
+        format!("{:?}", self.side).to_lowercase()
+    }
+}
+
+impl RobotBench for GetUpBench {
+    type Track = GetUpTrial;
+
+    fn name(&self) -> &str {
+        "getup"
+    }
+
+    fn columns(&self) -> Vec<&'static str> {
+        GETUP_COLUMNS.to_vec()
+    }
+
+    fn settings(&self, rows: &[BenchRow]) -> serde_json::Value {
+        let values: Vec<Vec<f64>> = rows.iter().map(|r| r.values.clone()).collect();
+        let (rate, median, worst) = outcome(&values);
+        serde_json::json!({
+            "type": self.robot_type, "side": self.side_name(), "trials": self.trials,
+            "limit": self.limit, "success_rate": rate, "median_s": median, "worst_s": worst,
+        })
+    }
+
+    fn track(&self, _index: usize) -> GetUpTrial {
+        GetUpTrial {
+            track: GetUpTrack::default(),
+            limit: self.limit,
+        }
+    }
+
+    fn footer(&self, report: &BenchReport) -> Option<String> {
+        let values: Vec<Vec<f64>> = report.rows.iter().map(|r| r.values.clone()).collect();
+        let (rate, median, worst) = outcome(&values);
+        let s = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2} s"));
+        Some(format!(
+            "type {} {}: success {:.0} %, median {}, worst {} (successful trials)",
+            self.robot_type,
+            self.side_name(),
+            rate * 100.0,
+            s(median),
+            s(worst)
+        ))
+    }
 }
 
 /// Success rate, median and worst time of the successful trials (`rows`:
@@ -233,80 +269,26 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         error!("--limit must be a positive number of seconds");
         return ExitCode::from(2);
     }
-    let mut data = match PlayerData::load(&a.common.data) {
+    let mut data = match load_player_data(&a.common) {
         Ok(d) => d,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     data.order = Some(Order::Fall {
         forward: a.side == FallSide::Front,
     });
-    let Some(rt) = runtime() else {
-        return ExitCode::FAILURE;
+    let bench = GetUpBench {
+        robot_type: a.robot_type,
+        side: a.side,
+        trials: a.trials,
+        limit: a.limit,
     };
-    let brains = data.brains();
-    let spec = bench_player(robot_type);
-    let settings = bench_servers(&a.common);
-    let bar = progress(a.trials, "getup");
-    let limit = a.limit;
-    let attempt = |mut w: Worker,
-                   _index: usize|
-     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
-        let (spec, brains) = (&spec, &brains);
-        Box::pin(async move {
-            let r = getup_attempt(&mut w, spec, brains, limit).await;
-            (w, r)
-        })
+    let run = BenchRun {
+        robot_type,
+        trials: a.trials,
+        servers: a.servers,
+        common: &a.common,
     };
-    let run = rt.block_on(run_bench_attempts(
-        &settings, a.trials, a.servers, &bar, &attempt,
-    ));
-    bar.finish_and_clear();
-    let (rows, servers, wall) = match run {
-        Ok(r) => r,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let values: Vec<Vec<f64>> = rows.iter().map(|r| r.values.clone()).collect();
-    let (rate, median, worst) = outcome(&values);
-    let side = format!("{:?}", a.side).to_lowercase();
-    let report = BenchReport::new(
-        "getup",
-        serde_json::json!({
-            "type": a.robot_type, "side": side, "trials": a.trials, "limit": a.limit,
-            "success_rate": rate, "median_s": median, "worst_s": worst,
-        }),
-        &GETUP_COLUMNS,
-        rows,
-        servers,
-        wall,
-    );
-    let out = std::io::stdout();
-    let mut out = out.lock();
-    if report.write(&mut out, a.common.json).is_err() {
-        return ExitCode::FAILURE;
-    }
-    if !a.common.json {
-        use std::io::Write;
-        let s = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2} s"));
-        if writeln!(
-            out,
-            "type {} {side}: success {:.0} %, median {}, worst {} (successful trials)",
-            a.robot_type,
-            rate * 100.0,
-            s(median),
-            s(worst)
-        )
-        .is_err()
-        {
-            return ExitCode::FAILURE;
-        }
-    }
-    ExitCode::SUCCESS
+    run_robot_bench(&bench, &run, &data.brains())
 }
 
 #[cfg(test)]

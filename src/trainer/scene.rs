@@ -158,6 +158,31 @@ impl<'a> Cursor<'a> {
         parse_f64(self.atom()).ok_or(SceneError::Number(at))
     }
 
+    /// Steps into the next sub-list of the list being read: `Some(name)`
+    /// after its `(name`, `None` after the list's own closing `)`. Bare atoms
+    /// between sub-lists (a node's kind: TRF, SMN, ...) are skipped when
+    /// `atoms`, a syntax error otherwise.
+    pub(crate) fn next_list(&mut self, atoms: bool) -> Result<Option<&'a [u8]>, SceneError> {
+        loop {
+            match self.peek() {
+                Some(b')') => {
+                    self.i += 1;
+                    return Ok(None);
+                }
+                Some(b'(') => {
+                    self.i += 1;
+                    return Ok(Some(self.atom()));
+                }
+                Some(_) if atoms => {
+                    if self.atom().is_empty() {
+                        return Err(SceneError::Syntax(self.i));
+                    }
+                }
+                _ => return Err(SceneError::Syntax(self.i)),
+            }
+        }
+    }
+
     /// The 16 values of an `SLT` whose name was consumed, and its `)`.
     fn matrix(&mut self) -> Result<[f64; 16], SceneError> {
         let mut m = [0.0; 16];
@@ -238,22 +263,11 @@ impl SceneGraph {
             tracked: true,
         });
         c.expect(b'(')?;
-        loop {
-            match c.peek() {
-                Some(b')') => {
-                    c.i += 1;
-                    break;
-                }
-                Some(b'(') => {
-                    c.i += 1;
-                    let name = c.atom();
-                    if name == b"nd" {
-                        self.full_node(c, 0, 1)?;
-                    } else {
-                        c.skip_rest_of_list()?;
-                    }
-                }
-                _ => return Err(SceneError::Syntax(c.i)),
+        while let Some(name) = c.next_list(false)? {
+            if name == b"nd" {
+                self.full_node(c, 0, 1)?;
+            } else {
+                c.skip_rest_of_list()?;
             }
         }
         self.index();
@@ -282,43 +296,27 @@ impl SceneGraph {
         self.nodes[parent].children.push(id);
         let mut mesh: &[u8] = b"";
         let mut materials: smallvec::SmallVec<[&[u8]; 6]> = smallvec::SmallVec::new();
-        loop {
-            match c.peek() {
-                Some(b')') => {
-                    c.i += 1;
-                    break;
+        // bare atoms are the node's kind (TRF, StaticMesh, SMN, Light, ...)
+        while let Some(name) = c.next_list(true)? {
+            match name {
+                b"nd" => self.full_node(c, id, depth + 1)?,
+                b"SLT" => self.nodes[id].slt = Some(c.matrix()?),
+                b"load" => {
+                    mesh = c.atom();
+                    c.skip_rest_of_list()?;
                 }
-                Some(b'(') => {
-                    c.i += 1;
-                    let name = c.atom();
-                    match name {
-                        b"nd" => self.full_node(c, id, depth + 1)?,
-                        b"SLT" => self.nodes[id].slt = Some(c.matrix()?),
-                        b"load" => {
-                            mesh = c.atom();
-                            c.skip_rest_of_list()?;
+                b"resetMaterials" => {
+                    materials.clear();
+                    loop {
+                        let m = c.atom();
+                        if m.is_empty() {
+                            break;
                         }
-                        b"resetMaterials" => {
-                            materials.clear();
-                            loop {
-                                let m = c.atom();
-                                if m.is_empty() {
-                                    break;
-                                }
-                                materials.push(m);
-                            }
-                            c.skip_rest_of_list()?;
-                        }
-                        _ => c.skip_rest_of_list()?,
+                        materials.push(m);
                     }
+                    c.skip_rest_of_list()?;
                 }
-                Some(_) => {
-                    // the node's kind (TRF, StaticMesh, SMN, Light, ...)
-                    if c.atom().is_empty() {
-                        return Err(SceneError::Syntax(c.i));
-                    }
-                }
-                None => return Err(SceneError::Syntax(c.i)),
+                _ => c.skip_rest_of_list()?,
             }
         }
         if !mesh.is_empty() {
@@ -396,47 +394,31 @@ impl SceneGraph {
         }
         let mut k = 0usize;
         let mut retag = false;
-        loop {
-            match c.peek() {
-                Some(b')') => {
-                    c.i += 1;
-                    break;
+        while let Some(name) = c.next_list(true)? {
+            match name {
+                b"nd" => {
+                    let child = *self.nodes[parent]
+                        .children
+                        .get(k)
+                        .ok_or(SceneError::Mismatch(c.i))?;
+                    k += 1;
+                    self.diff_children(c, child, depth + 1)?;
                 }
-                Some(b'(') => {
-                    c.i += 1;
-                    let name = c.atom();
-                    match name {
-                        b"nd" => {
-                            let child = *self.nodes[parent]
-                                .children
-                                .get(k)
-                                .ok_or(SceneError::Mismatch(c.i))?;
-                            k += 1;
-                            self.diff_children(c, child, depth + 1)?;
-                        }
-                        b"SLT" if parent != 0 => {
-                            if self.nodes[parent].tracked {
-                                self.nodes[parent].slt = Some(c.matrix()?);
-                            } else {
-                                c.skip_rest_of_list()?;
-                            }
-                        }
-                        b"load" | b"resetMaterials" => {
-                            // a mesh or its materials changed: rare, and it
-                            // may move a tracked object; a full update is
-                            // the safe way to learn it
-                            retag = true;
-                            c.skip_rest_of_list()?;
-                        }
-                        _ => c.skip_rest_of_list()?,
+                b"SLT" if parent != 0 => {
+                    if self.nodes[parent].tracked {
+                        self.nodes[parent].slt = Some(c.matrix()?);
+                    } else {
+                        c.skip_rest_of_list()?;
                     }
                 }
-                Some(_) => {
-                    if c.atom().is_empty() {
-                        return Err(SceneError::Syntax(c.i));
-                    }
+                b"load" | b"resetMaterials" => {
+                    // a mesh or its materials changed: rare, and it may move
+                    // a tracked object; a full update is the safe way to
+                    // learn it
+                    retag = true;
+                    c.skip_rest_of_list()?;
                 }
-                None => return Err(SceneError::Syntax(c.i)),
+                _ => c.skip_rest_of_list()?,
             }
         }
         if retag {

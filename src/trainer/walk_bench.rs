@@ -9,17 +9,14 @@
 //! after `--seconds` of game time, or at a fall.
 
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
-use futures_util::future::LocalBoxFuture;
 use tracing::error;
 
-use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
-use super::cli::{progress, runtime, CommonArgs};
-use super::monitor::{PlayMode, TrainerCommand};
-use super::players::{BrainFactory, PlayerData, PlayerSpec};
-use super::trial::{TrialError, Worker};
+use super::bench::{load_player_data, run_robot_bench, BenchRow, BenchRun, RobotBench, RobotTrack};
+use super::cli::CommonArgs;
+use super::monitor::{AgentPose, Snapshot};
+use super::players::{BrainFactory, PlayerSpec};
 use crate::protocol::RobotType;
 use crate::skills::walk::{Pose2, WalkCommand};
 use crate::strategy::Order;
@@ -113,15 +110,14 @@ pub fn run_walk_trial(t: WalkTrialArgs) -> ExitCode {
     run_walk_with(a, Some(set), "trial walk")
 }
 
-/// The walk bench's columns.
-pub const WALK_COLUMNS: [&str; 7] = [
+/// The walk bench's columns (the runner appends `wall_s`).
+pub const WALK_COLUMNS: [&str; 6] = [
     "fell",
     "speed",
     "along_m",
     "lateral_m",
     "turn_deg_s",
     "time_s",
-    "wall_s",
 ];
 
 /// The order and the unit direction (robot frame) a bench walk measures.
@@ -214,135 +210,207 @@ impl WalkTrack {
     }
 }
 
-/// One walk-to-pose trial: columns fell, position error m, heading error
-/// deg, time to arrive within 5 cm / 5 deg (or the limit), wall seconds.
-async fn pose_attempt(
-    w: &mut Worker,
-    spec: &PlayerSpec,
-    brains: &BrainFactory,
-    a: &WalkArgs,
+/// Position (m) and heading (deg) error of a torso from a target pose.
+fn pose_errors(p: &AgentPose, target: Pose2) -> (f64, f64) {
+    let pos_err = ((p.position.x - target.x).powi(2) + (p.position.y - target.y).powi(2)).sqrt();
+    let yaw_err = wrap(p.yaw - target.heading).abs().to_degrees();
+    (pos_err, yaw_err)
+}
+
+/// One walk-to-pose trial: a fall, the time limit, or a second settled
+/// within 5 cm / 5 deg of the target ends it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseTrack {
     target: Pose2,
-) -> Result<Vec<f64>, TrialError> {
-    let started = Instant::now();
-    let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            50,
-        )
-        .await?;
-    w.monitor()
-        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
-    let (mut t0, mut arrived, mut fell) = (None, None, false);
-    let (pos_err, yaw_err, elapsed) = loop {
-        let s = w.monitor().next().await?;
-        if s.play_mode != Some(PlayMode::PlayOn) {
-            continue;
+    seconds: f64,
+    t0: Option<f64>,
+    arrived: Option<f64>,
+    fell: bool,
+    pos_err: f64,
+    yaw_err: f64,
+    elapsed: f64,
+}
+
+impl PoseTrack {
+    pub fn new(target: Pose2, seconds: f64) -> PoseTrack {
+        PoseTrack {
+            target,
+            seconds,
+            t0: None,
+            arrived: None,
+            fell: false,
+            pos_err: f64::NAN,
+            yaw_err: f64::NAN,
+            elapsed: 0.0,
         }
-        let Some(p) = s.agent(spec.side, spec.unum) else {
-            return Err(TrialError::Failed {
-                server: w.id,
-                message: "the robot left the field".into(),
-            });
-        };
-        let start = *t0.get_or_insert(s.time);
+    }
+}
+
+impl RobotTrack for PoseTrack {
+    fn add(&mut self, s: &Snapshot, p: &AgentPose) -> bool {
+        let start = *self.t0.get_or_insert(s.time);
         let elapsed = s.time - start;
-        let pos_err =
-            ((p.position.x - target.x).powi(2) + (p.position.y - target.y).powi(2)).sqrt();
-        let yaw_err = wrap(p.yaw - target.heading).abs().to_degrees();
-        fell |= p.is_fallen();
+        let (pos_err, yaw_err) = pose_errors(p, self.target);
+        (self.pos_err, self.yaw_err, self.elapsed) = (pos_err, yaw_err, elapsed);
+        self.fell |= p.is_fallen();
         let inside = pos_err <= 0.05 && yaw_err <= 5.0;
-        match (inside, arrived) {
-            (true, None) => arrived = Some(elapsed),
-            (false, Some(_)) if elapsed - arrived.unwrap_or(elapsed) < 1.0 => arrived = None,
+        match (inside, self.arrived) {
+            (true, None) => self.arrived = Some(elapsed),
+            (false, Some(t)) if elapsed - t < 1.0 => self.arrived = None,
             _ => {}
         }
         // done: a fall, the limit, or settled inside for a second
-        if fell || elapsed >= a.seconds || arrived.is_some_and(|t| elapsed - t >= 1.0) {
-            break (pos_err, yaw_err, elapsed);
-        }
-    };
-    w.keep(players);
-    Ok(vec![
-        f64::from(u8::from(fell)),
-        pos_err,
-        yaw_err,
-        arrived.unwrap_or(elapsed),
-        elapsed,
-        started.elapsed().as_secs_f64(),
-    ])
+        self.fell || elapsed >= self.seconds || self.arrived.is_some_and(|t| elapsed - t >= 1.0)
+    }
+
+    fn values(&self) -> Vec<f64> {
+        vec![
+            f64::from(u8::from(self.fell)),
+            self.pos_err,
+            self.yaw_err,
+            self.arrived.unwrap_or(self.elapsed),
+            self.elapsed,
+        ]
+    }
 }
 
-/// The pose bench's columns.
-pub const POSE_COLUMNS: [&str; 6] = [
-    "fell",
-    "pos_err_m",
-    "yaw_err_deg",
-    "arrive_s",
-    "time_s",
-    "wall_s",
-];
+/// The pose bench's columns (the runner appends `wall_s`).
+pub const POSE_COLUMNS: [&str; 5] = ["fell", "pos_err_m", "yaw_err_deg", "arrive_s", "time_s"];
 
-async fn walk_attempt(
-    w: &mut Worker,
-    spec: &PlayerSpec,
-    brains: &BrainFactory,
-    a: &WalkArgs,
+/// One walk trial: a [`WalkTrack`] until a fall, the time limit or the
+/// distance; with the trial walk's fitness first when `fitness`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkTrial {
+    pub track: WalkTrack,
     dir: [f64; 2],
-) -> Result<Vec<f64>, TrialError> {
-    let started = Instant::now();
-    let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            50,
-        )
-        .await?;
-    w.monitor()
-        .send(&[TrainerCommand::PlayMode(PlayMode::PlayOn)])?;
-    let mut track = WalkTrack::default();
-    loop {
-        let s = w.monitor().next().await?;
-        if s.play_mode != Some(PlayMode::PlayOn) {
-            continue;
-        }
-        let Some(p) = s.agent(spec.side, spec.unum) else {
-            return Err(TrialError::Failed {
-                server: w.id,
-                message: "the robot left the field".into(),
-            });
-        };
-        track.add(
+    seconds: f64,
+    distance: f64,
+    fitness: bool,
+}
+
+impl RobotTrack for WalkTrial {
+    fn add(&mut self, s: &Snapshot, p: &AgentPose) -> bool {
+        let t = &mut self.track;
+        t.add(
             s.time,
             p.position.x,
             p.position.y,
             p.yaw,
             p.is_fallen(),
-            dir,
+            self.dir,
         );
-        if track.fell || track.time >= a.seconds || (dir != [0.0, 0.0] && track.along >= a.distance)
-        {
-            break;
+        t.fell || t.time >= self.seconds || (self.dir != [0.0, 0.0] && t.along >= self.distance)
+    }
+
+    fn values(&self) -> Vec<f64> {
+        let track = &self.track;
+        let t = track.time.max(1e-9);
+        let speed = if self.dir == [0.0, 0.0] {
+            track.turned.to_degrees() / t
+        } else {
+            track.along / t
+        };
+        let mut v = vec![
+            f64::from(u8::from(track.fell)),
+            speed,
+            track.along,
+            track.lateral,
+            track.turned.to_degrees() / t,
+            track.time,
+        ];
+        if self.fitness {
+            v.insert(0, walk_fitness(&v));
+        }
+        v
+    }
+}
+
+/// A walk bench trial's measurement: a straight walk or turn, or a walk to
+/// a pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WalkBenchTrack {
+    Walk(WalkTrial),
+    Pose(PoseTrack),
+}
+
+impl RobotTrack for WalkBenchTrack {
+    fn add(&mut self, s: &Snapshot, p: &AgentPose) -> bool {
+        match self {
+            WalkBenchTrack::Walk(t) => t.add(s, p),
+            WalkBenchTrack::Pose(t) => t.add(s, p),
         }
     }
-    w.keep(players);
-    let t = track.time.max(1e-9);
-    let speed = if dir == [0.0, 0.0] {
-        track.turned.to_degrees() / t
-    } else {
-        track.along / t
-    };
-    Ok(vec![
-        f64::from(u8::from(track.fell)),
-        speed,
-        track.along,
-        track.lateral,
-        track.turned.to_degrees() / t,
-        track.time,
-        started.elapsed().as_secs_f64(),
-    ])
+
+    fn values(&self) -> Vec<f64> {
+        match self {
+            WalkBenchTrack::Walk(t) => t.values(),
+            WalkBenchTrack::Pose(t) => t.values(),
+        }
+    }
+}
+
+/// `nao3d bench walk` and `nao3d trial walk` (`fitness`: the trial's
+/// fitness column first).
+pub struct WalkBench {
+    pub name: String,
+    pub args: WalkArgs,
+    /// The unit direction (robot frame) measured; zero for a turn.
+    pub dir: [f64; 2],
+    /// The bench player's kick-off pose (x, y, heading), where pose targets
+    /// are measured from.
+    pub start: [f64; 3],
+    pub fitness: bool,
+}
+
+impl WalkBench {
+    fn pose_mode(&self) -> bool {
+        self.args.direction == WalkDirection::Pose
+    }
+}
+
+impl RobotBench for WalkBench {
+    type Track = WalkBenchTrack;
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn columns(&self) -> Vec<&'static str> {
+        let mut c = if self.pose_mode() {
+            POSE_COLUMNS.to_vec()
+        } else {
+            WALK_COLUMNS.to_vec()
+        };
+        if self.fitness {
+            c.insert(0, "fitness");
+        }
+        c
+    }
+
+    fn settings(&self, _rows: &[BenchRow]) -> serde_json::Value {
+        let a = &self.args;
+        serde_json::json!({
+            "type": a.robot_type, "direction": format!("{:?}", a.direction).to_lowercase(),
+            "speed": a.speed, "distance": a.distance, "seconds": a.seconds, "trials": a.trials,
+        })
+    }
+
+    fn track(&self, index: usize) -> WalkBenchTrack {
+        if self.pose_mode() {
+            WalkBenchTrack::Pose(PoseTrack::new(
+                pose_target(self.start, index),
+                self.args.seconds,
+            ))
+        } else {
+            WalkBenchTrack::Walk(WalkTrial {
+                track: WalkTrack::default(),
+                dir: self.dir,
+                seconds: self.args.seconds,
+                distance: self.args.distance,
+                fitness: self.fitness,
+            })
+        }
+    }
 }
 
 pub fn run_walk(a: WalkArgs) -> ExitCode {
@@ -361,12 +429,9 @@ fn run_walk_with(
         error!("--speed, --distance and --seconds must be positive numbers");
         return ExitCode::from(2);
     }
-    let mut data = match PlayerData::load(&a.common.data) {
+    let mut data = match load_player_data(&a.common) {
         Ok(d) => d,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     if let Some(w) = walk {
         data.walk = w;
@@ -376,23 +441,15 @@ fn run_walk_with(
     let start = data.formation.position(2).map_or([-9.0, -3.0, 0.0], |b| {
         [b.x, b.y, b.rotation_deg.to_radians()]
     });
-    let next_target = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    if pose_mode {
+    let brains: BrainFactory = if pose_mode {
         if a.servers != 1 {
             error!("--direction pose runs on one server (targets follow the trial order)");
             return ExitCode::from(2);
         }
         data.order = None;
-    } else {
-        data.order = Some(order);
-    }
-    let Some(rt) = runtime() else {
-        return ExitCode::FAILURE;
-    };
-    let brains: BrainFactory = if pose_mode {
         // each fielding gets the next trial's target
         let inner = data.brains();
-        let counter = next_target.clone();
+        let counter = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
         std::sync::Arc::new(move |spec: &PlayerSpec| {
             let k = counter.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
             let mut b = inner(spec);
@@ -403,70 +460,24 @@ fn run_walk_with(
             b
         })
     } else {
+        data.order = Some(order);
         data.brains()
     };
-    let spec = bench_player(robot_type);
-    let settings = bench_servers(&a.common);
-    let bar = progress(a.trials, "walk");
-    let attempt = |mut w: Worker,
-                   _index: usize|
-     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
-        let (spec, brains, a) = (&spec, &brains, &a);
-        Box::pin(async move {
-            let r = if pose_mode {
-                pose_attempt(&mut w, spec, brains, a, pose_target(start, _index)).await
-            } else {
-                walk_attempt(&mut w, spec, brains, a, dir).await
-            };
-            (w, r)
-        })
+    let common = a.common.clone();
+    let run = BenchRun {
+        robot_type,
+        trials: a.trials,
+        servers: a.servers,
+        common: &common,
     };
-    let run = rt.block_on(run_bench_attempts(
-        &settings, a.trials, a.servers, &bar, &attempt,
-    ));
-    bar.finish_and_clear();
-    let (mut rows, servers, wall) = match run {
-        Ok(r) => r,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::FAILURE;
-        }
+    let bench = WalkBench {
+        name: name.to_owned(),
+        fitness: name != "walk",
+        dir,
+        start,
+        args: a,
     };
-    let trial = name != "walk";
-    if trial {
-        for r in &mut rows {
-            let f = walk_fitness(&r.values);
-            r.values.insert(0, f);
-        }
-    }
-    let mut columns: Vec<&str> = if pose_mode {
-        POSE_COLUMNS.to_vec()
-    } else {
-        WALK_COLUMNS.to_vec()
-    };
-    if trial {
-        columns.insert(0, "fitness");
-    }
-    let report = BenchReport::new(
-        name,
-        serde_json::json!({
-            "type": a.robot_type, "direction": format!("{:?}", a.direction).to_lowercase(),
-            "speed": a.speed, "distance": a.distance, "seconds": a.seconds, "trials": a.trials,
-        }),
-        if pose_mode {
-            &POSE_COLUMNS[..]
-        } else {
-            &WALK_COLUMNS[..]
-        },
-        rows,
-        servers,
-        wall,
-    );
-    let out = std::io::stdout();
-    if report.write(&mut out.lock(), a.common.json).is_err() {
-        return ExitCode::FAILURE;
-    }
-    ExitCode::SUCCESS
+    run_robot_bench(&bench, &run, &brains)
 }
 
 #[cfg(test)]
