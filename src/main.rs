@@ -9,12 +9,8 @@ use tracing::error;
 use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
-use nao3d::skills::joint_control::JointControlGains;
-use nao3d::skills::kick::{KickKind, KickOrder, KickParameterSet};
-use nao3d::skills::stand::StandPose;
-use nao3d::skills::walk::{WalkCommand, WalkParameterSet, WalkToParams};
-use nao3d::strategy::behaviour::BehaviourParams;
-use nao3d::strategy::formation::BeamFormation;
+use nao3d::skills::kick::{KickKind, KickOrder};
+use nao3d::skills::walk::WalkCommand;
 use nao3d::strategy::Order;
 
 #[derive(Parser)]
@@ -142,7 +138,8 @@ fn init_logging() {
 }
 
 /// A player's brain with every data file of `data` (params/, formations/,
-/// setplays/); the first bad file stops start-up with its `file:line:`
+/// motions/, setplays/; the trainer's fielded players load the same
+/// `PlayerData`); the first bad file stops start-up with its `file:line:`
 /// message.
 fn load_brain(
     robot_type: RobotType,
@@ -150,41 +147,18 @@ fn load_brain(
     team: &str,
     data: &std::path::Path,
 ) -> Result<Brain, String> {
-    let s = |e: &dyn std::fmt::Display| e.to_string();
-    let stand = StandPose::load(&data.join("params/stand.toml")).map_err(|e| s(&e))?;
-    let formation = BeamFormation::load(&data.join("formations/beam.toml")).map_err(|e| s(&e))?;
-    let walk = WalkParameterSet::load(&data.join("params/walk.toml")).map_err(|e| s(&e))?;
-    let kick = KickParameterSet::load(&data.join("params/kick.toml")).map_err(|e| s(&e))?;
-    let motions = nao3d::skills::getup::GetUpMotions::load(&data.join("motions"))
-        .map_err(|e| e.join("\n"))?;
-    let getup = nao3d::skills::getup::GetUpParams::load(&data.join("params/getup.toml"))
-        .map_err(|e| s(&e))?;
-    let gains =
-        JointControlGains::load(&data.join("params/joint_control.toml")).map_err(|e| s(&e))?;
-    let walk_to = WalkToParams::load(&data.join("params/walk_to.toml")).map_err(|e| s(&e))?;
-    let behaviour =
-        BehaviourParams::load(&data.join("params/behaviour.toml")).map_err(|e| s(&e))?;
+    let data = nao3d::trainer::players::PlayerData::load(data)?;
     // By name order the high-level kick-off comes first and wins the
     // triggers it shares with the mixed-level one.
-    let setplays_dir = data.join("setplays");
-    let setplays = nao3d::setplay::load_setplays(&setplays_dir).map_err(|e| s(&e))?;
     tracing::info!(
-        dir = %setplays_dir.display(),
-        setplays = ?setplays
+        setplays = ?data
+            .setplays
             .iter()
             .map(|b| (b.setplay.name.as_str(), b.options.as_slice()))
             .collect::<Vec<_>>(),
         "setplays loaded"
     );
-    Ok(Brain::new(robot_type, unum, stand, formation)
-        .with_team(team)
-        .with_walk_parameters(&walk)
-        .with_kick_parameters(&kick, &walk)
-        .with_joint_control(gains)
-        .with_walk_to(walk_to)
-        .with_behaviour(behaviour)
-        .with_setplays(setplays)
-        .with_getup(motions, getup))
+    Ok(data.brain(robot_type, unum, team))
 }
 
 fn valid_team_name(name: &str) -> bool {

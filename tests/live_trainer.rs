@@ -8,7 +8,8 @@ mod common;
 use std::path::Path;
 use std::time::Duration;
 
-use nao3d::trainer::fitness::Goal;
+use nao3d::protocol::Side;
+use nao3d::trainer::fitness::{kickoff_fitness, Goal};
 use nao3d::trainer::monitor::{Monitor, PlayMode, TrainerCommand};
 use nao3d::trainer::players::PlayerData;
 use nao3d::trainer::server::{is_installed, LocalServer, ServerError, ServerSettings};
@@ -26,10 +27,12 @@ fn fixture(name: &str) -> std::path::PathBuf {
     common::fixtures().join("trainer").join(name)
 }
 
+fn data() -> PlayerData {
+    PlayerData::load(&common::crate_dir()).expect("data files")
+}
+
 fn brains() -> nao3d::trainer::players::BrainFactory {
-    PlayerData::load(&common::crate_dir())
-        .expect("data files")
-        .brains()
+    data().brains()
 }
 
 #[tokio::test]
@@ -123,22 +126,49 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
     if !live() {
         return;
     }
+    // listing 3.1's players: ours are 11 (passer) and 6 (kicker); the
+    // definition moves the passer by (0.1, -0.2) from its base beside the
+    // ball (-0.3, 0) and the kicker by (-0.5, 0.25) from (-2.6, -1.6)
     let decl = fixture("listing-3.1-declaration.xml");
     let def = fixture("kickoff-definition.xml");
-    let mut spec = TrialSpec::kickoff_files(Some(&decl), "", &def, "nao3d", None).unwrap();
+    let mut spec =
+        TrialSpec::kickoff_files(Some(&decl), "", &def, &common::crate_dir(), "nao3d", None)
+            .unwrap();
+    assert_eq!(
+        spec.setplay.as_ref().map(|s| s.bound.setplay.name.as_str()),
+        Some("Pass and Kick")
+    );
     spec.max_time = 3.0;
-    let run = run_kickoff_trials(&spec, &brains(), 2, 1, &|_| {})
+    let run = run_kickoff_trials(&spec, &spec.brains(data()), 2, 1, &|_| {})
         .await
         .expect("trials");
     assert_eq!(run.trials.len(), 2);
     for t in &run.trials {
-        // today's players hold their stance: no goal, the attempt runs out
-        assert_eq!(t.outcome.goal, Goal::None, "{t:?}");
-        assert_eq!(t.end, EndReason::MaxTime, "{t:?}");
-        assert!(t.outcome.time >= 3.0 && t.outcome.time < 3.2, "{t:?}");
-        assert_eq!(t.fitness, 0.0);
-        // the ball rested at the centre spot
-        assert!((t.outcome.max_height - 0.042).abs() < 0.005, "{t:?}");
+        // it completed, within MaxTime, and reports eq. 4.2 of its outcome
+        assert!(t.outcome.time <= 3.2, "{t:?}");
+        assert_eq!(
+            t.fitness,
+            kickoff_fitness(&t.outcome, &spec.reward),
+            "{t:?}"
+        );
+        assert_eq!(t.end == EndReason::Goal, t.outcome.goal == Goal::Scored);
+        assert!(t.outcome.max_height >= 0.03, "{t:?}");
+        // the monitor saw our players where the definition put them
+        let at = |unum: u8| {
+            t.start
+                .iter()
+                .find(|p| p.side == Some(Side::Left) && p.unum == Some(unum))
+                .map(|p| (p.x, p.y))
+                .unwrap_or_else(|| panic!("unum {unum} not on the field: {t:?}"))
+        };
+        for (unum, want) in [(11, (-0.2, -0.2)), (6, (-3.1, -1.35))] {
+            let (x, y) = at(unum);
+            let d = ((x - want.0).powi(2) + (y - want.1).powi(2)).sqrt();
+            assert!(
+                d < 0.1,
+                "unum {unum} at ({x:.3}, {y:.3}), the definition says {want:?}"
+            );
+        }
     }
 }
 
@@ -149,8 +179,9 @@ async fn a_thrown_ball_goal_is_timed_and_measured() {
     }
     let decl = fixture("thrown-ball-declaration.xml");
     let def = fixture("empty-definition.xml");
-    let spec = TrialSpec::kickoff_files(Some(&decl), "", &def, "nao3d", None).unwrap();
-    let run = run_kickoff_trials(&spec, &brains(), 2, 2, &|_| {})
+    let spec = TrialSpec::kickoff_files(Some(&decl), "", &def, &common::crate_dir(), "nao3d", None)
+        .unwrap();
+    let run = run_kickoff_trials(&spec, &spec.brains(data()), 2, 2, &|_| {})
         .await
         .expect("trials");
     assert_eq!(run.servers, 2);
@@ -178,7 +209,7 @@ async fn the_referee_kicks_off_both_halves_and_reports_the_score() {
     if !live() {
         return;
     }
-    use nao3d::protocol::{RobotType, Side};
+    use nao3d::protocol::RobotType;
     use nao3d::trainer::players::{field, PlayerKind, PlayerSpec};
     use nao3d::trainer::referee::referee;
     let server = LocalServer::start(&ServerSettings::default())

@@ -222,6 +222,17 @@ pub fn find_setplay(path: &Path, name: &str) -> Option<(PathBuf, Setplay)> {
         .find_map(|(p, el)| read_setplay(&p, &el).ok().map(|sp| (p, sp)))
 }
 
+/// The setplay named `name` among the `.xml` files of `dir` (sorted, the
+/// first wins); unlike [`find_setplay`], a file of that name that does not
+/// read is an error, not skipped.
+pub fn find_setplay_in(dir: &Path, name: &str) -> Result<Option<(PathBuf, Setplay)>, Diagnostic> {
+    files_in(dir, "Setplay", None)
+        .into_iter()
+        .find(|(_, el)| el.attr("Name").is_some_and(|a| a.value.trim() == name))
+        .map(|(p, el)| read_setplay(&p, &el).map(|sp| (p, sp)))
+        .transpose()
+}
+
 /// The declaration named `name` beside `path`.
 pub fn find_declaration(path: &Path, name: &str) -> Option<(PathBuf, Declaration)> {
     siblings(path, "SetplayDeclaration")

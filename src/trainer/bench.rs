@@ -212,12 +212,16 @@ pub struct BenchRun<'a> {
 /// fielding and settling included.
 pub const WALL_COLUMN: &str = "wall_s";
 
-/// Reads the players' data files of `--data`, or logs why not (exit code 2).
+/// Reads the players' data files of `--data`, or logs why not (exit code
+/// 2). Without the setplays: a lone bench robot in BeforeKickOff would take
+/// a kick-off role and beam beside the ball, not to its formation place.
 pub fn load_player_data(common: &CommonArgs) -> Result<PlayerData, ExitCode> {
-    PlayerData::load(&common.data).map_err(|e| {
+    let mut data = PlayerData::load(&common.data).map_err(|e| {
         error!("{e}");
         ExitCode::from(2)
-    })
+    })?;
+    data.setplays.clear();
+    Ok(data)
 }
 
 /// One trial: a fresh robot beams and settles, the bench's start commands

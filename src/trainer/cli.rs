@@ -124,6 +124,7 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         a.declaration.as_deref(),
         DEFAULT_DECLARATION,
         &a.definition,
+        &a.common.data,
         &a.team,
         a.opponent.as_deref(),
     )?;
@@ -163,7 +164,7 @@ fn run_kickoff(a: KickoffArgs) -> ExitCode {
     let Some(rt) = runtime() else {
         return ExitCode::FAILURE;
     };
-    let brains = data.brains();
+    let brains = spec.brains(data);
     let bar = progress(a.trials, "kick-off");
     let on_result = |r: &TrialResult| {
         bar.inc(1);
@@ -214,6 +215,7 @@ fn write_json(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::i
     };
     let doc = serde_json::json!({
         "name": run.name,
+        "setplay": run.setplay,
         "servers": run.servers,
         "wall_seconds": run.wall_seconds,
         "startup_seconds": run.startup_seconds,
@@ -233,6 +235,17 @@ fn write_table(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::
         run.trials.len(),
         run.servers
     )?;
+    match &run.setplay {
+        Some(sp) => {
+            let values: Vec<String> = sp
+                .values
+                .iter()
+                .map(|(n, v)| format!("{n}={v:?}"))
+                .collect();
+            writeln!(out, "setplay {} played with {}", sp.path, values.join(" "))?;
+        }
+        None => writeln!(out, "no setplay (the declaration has no parameters)")?,
+    }
     writeln!(
         out,
         "{:>5} {:>3} {:>9} {:>9} {:>7} {:>6} {:>7} {:<24} {:>5}",

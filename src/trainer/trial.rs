@@ -16,6 +16,8 @@
 //! counter.
 
 use std::cell::{Cell, RefCell};
+use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures_util::future::LocalBoxFuture;
@@ -30,9 +32,14 @@ use super::declaration::{
 };
 use super::fitness::{kickoff_fitness, Goal, KickOffOutcome, RewardParameters};
 use super::monitor::{Foul, Monitor, MonitorError, PlayMode, Snapshot, TrainerCommand};
-use super::players::{field, BrainFactory, FieldError, Fielded, PlayerKind, PlayerSpec};
+use super::players::{
+    field, BrainFactory, FieldError, Fielded, PlayerData, PlayerKind, PlayerSpec,
+};
 use super::server::{LocalServer, ServerError, ServerSettings};
 use crate::protocol::{RobotType, Side};
+use crate::setplay::bind::{bind, BoundSetplay, Options};
+use crate::setplay::check::find_setplay_in;
+use crate::setplay::validate::{validate_bound, validate_declaration};
 
 /// Everything one kick-off trial needs, whatever file it came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,11 +59,61 @@ pub struct TrialSpec {
     pub settle_updates: u32,
     /// Wall time one player may take to appear on the field.
     pub join_timeout: Duration,
-    /// The definition's values, for the players' setplay. Not used yet:
-    /// the players' brains do not run the setplay executor, so today every
-    /// parameter set plays the same (beam to the formation, hold the stance);
-    /// the [`BrainFactory`] is where the definition goes in once they do.
-    pub parameters: Vec<(String, Vec<f64>)>,
+    /// The declared setplay bound with the definition's values: the only
+    /// setplay our players run ([`TrialSpec::brains`]). `None` only for a
+    /// declaration without parameters and without a setplay of its name (a
+    /// measurement check such as a thrown ball).
+    pub setplay: Option<TrialSetplay>,
+}
+
+/// The formation place given to the unums a trial does not field: farther
+/// from every role's place than any place on the field.
+pub const ABSENT_PLACE: [f64; 3] = [-1000.0, 0.0, 0.0];
+
+/// The setplay a trial plays, and the file it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialSetplay {
+    pub path: PathBuf,
+    pub bound: BoundSetplay,
+}
+
+/// Finds the setplay named as the declaration in the first of `dirs` that
+/// has one, checks the declaration against it and binds the definition's
+/// values to it (deltas on its bases, the options its file enables). A
+/// declaration with parameters needs a setplay: without one its values
+/// would reach no player.
+pub fn trial_setplay(
+    decl: &Declaration,
+    decl_path: &Path,
+    def: &Definition,
+    def_path: &Path,
+    dirs: &[PathBuf],
+) -> Result<Option<TrialSetplay>, String> {
+    let mut found = None;
+    for dir in dirs {
+        found = find_setplay_in(dir, &decl.name).map_err(|d| d.to_string())?;
+        if found.is_some() {
+            break;
+        }
+    }
+    let Some((path, sp)) = found else {
+        if decl.parameters.is_empty() {
+            return Ok(None);
+        }
+        let looked: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+        return Err(format!(
+            "{}:{}: no setplay named {:?} in {}: the definition's values would reach no player",
+            decl_path.display(),
+            decl.line,
+            decl.name,
+            looked.join(", ")
+        ));
+    };
+    validate_declaration(decl, decl_path, &sp, &path).map_err(|d| d.to_string())?;
+    let bound =
+        bind(&sp, &path, Some((def, def_path)), Options::FromFile).map_err(|d| d.to_string())?;
+    validate_bound(&bound, &path, Some((def, def_path))).map_err(|d| d.to_string())?;
+    Ok(Some(TrialSetplay { path, bound }))
 }
 
 /// A team name the server accepts (at most 15 letters, digits, `_`, `-`).
@@ -77,11 +134,15 @@ impl TrialSpec {
     /// first team of the `Players` list is ours (played as `our_team`, left);
     /// the others are opponents, played by our own player, or by `opponent`
     /// (a command template, see [`PlayerKind::External`]) when given.
+    ///
+    /// `setplay_dirs`: where to look for the declared setplay
+    /// ([`trial_setplay`]).
     pub fn kickoff(
         decl: &Declaration,
         decl_path: &Path,
         def: &Definition,
         def_path: &Path,
+        setplay_dirs: &[PathBuf],
         our_team: &str,
         opponent: Option<&str>,
     ) -> Result<TrialSpec, String> {
@@ -155,6 +216,7 @@ impl TrialSpec {
             warn!("SyncMode=\"false\": trials run in sync mode anyway (they need it to be repeatable)");
         }
         ours.extend(theirs);
+        let setplay = trial_setplay(decl, decl_path, def, def_path, setplay_dirs)?;
         Ok(TrialSpec {
             name: decl.name.clone(),
             reward,
@@ -169,22 +231,65 @@ impl TrialSpec {
             our_side: Side::Left,
             settle_updates: 25,
             join_timeout: Duration::from_secs(20),
-            parameters: def
-                .parameters
-                .iter()
-                .map(|p| (p.name.clone(), p.values.clone()))
-                .collect(),
+            setplay,
+        })
+    }
+
+    /// The brains of the trial's players: ours run the trial's setplay and
+    /// no other; the opponents (our player standing in for a peer team) run
+    /// none, they defend from their formation places.
+    ///
+    /// The setplay gives its roles to the teammates closest to each role's
+    /// place, taking every unum at its formation place (all agents agree
+    /// without talking, `strategy::setplay_adapter`). In a trial only the
+    /// declared players are on the field, so for ours the places of the
+    /// other unums are moved [`ABSENT_PLACE`], far off the field: the roles
+    /// go to the declared players, as `nao3d check` assumes when it fills
+    /// them from the declaration (`setplay::validate`).
+    pub fn brains(&self, data: PlayerData) -> BrainFactory {
+        let our_side = self.our_side;
+        let present: Vec<u8> = self
+            .players
+            .iter()
+            .filter(|p| p.side == our_side)
+            .map(|p| p.unum)
+            .collect();
+        let mut formation = data.formation.clone();
+        for (k, place) in formation.positions.iter_mut().enumerate() {
+            if !present.iter().any(|&u| usize::from(u) == k + 1) {
+                *place = ABSENT_PLACE;
+            }
+        }
+        let ours = PlayerData {
+            setplays: self.setplay.iter().map(|s| s.bound.clone()).collect(),
+            formation,
+            ..data.clone()
+        };
+        let theirs = PlayerData {
+            setplays: Vec::new(),
+            ..data
+        };
+        Arc::new(move |spec: &PlayerSpec| {
+            let data = if spec.side == our_side {
+                &ours
+            } else {
+                &theirs
+            };
+            data.brain(spec.robot_type, spec.unum, &spec.team)
         })
     }
 }
 
 impl TrialSpec {
     /// [`TrialSpec::kickoff`] from files; without a declaration file, the
-    /// thesis's listing 3.1 (`default_declaration`).
+    /// thesis's listing 3.1 (`default_declaration`). The setplay is looked
+    /// for beside the definition, beside the declaration, then in
+    /// `DATA/setplays` (`data`: the players' data folder).
     pub fn kickoff_files(
         decl_path: Option<&Path>,
         default_declaration: &str,
         def_path: &Path,
+        data: &Path,
         our_team: &str,
         opponent: Option<&str>,
     ) -> Result<TrialSpec, String> {
@@ -194,8 +299,49 @@ impl TrialSpec {
             None => (parse_declaration(builtin, default_declaration)?, builtin),
         };
         let def = load_definition(def_path)?;
-        TrialSpec::kickoff(&decl, decl_path, &def, def_path, our_team, opponent)
+        let dirs = setplay_dirs(def_path, decl_path, data);
+        TrialSpec::kickoff(&decl, decl_path, &def, def_path, &dirs, our_team, opponent)
     }
+}
+
+/// The folders of the definition and of the declaration, then
+/// `DATA/setplays`, each once.
+fn setplay_dirs(def_path: &Path, decl_path: &Path, data: &Path) -> Vec<PathBuf> {
+    let parent = |p: &Path| match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let mut dirs = vec![parent(def_path)];
+    if decl_path.exists() {
+        dirs.push(parent(decl_path));
+    }
+    dirs.push(data.join("setplays"));
+    let mut out: Vec<PathBuf> = Vec::new();
+    for d in dirs {
+        if !out.iter().any(|o| same_dir(o, &d)) {
+            out.push(d);
+        }
+    }
+    out
+}
+
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Where a robot stood when the trial's command went out (monitor ground
+/// truth): the check that a definition's positions reached the players.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StartPose {
+    pub side: Option<Side>,
+    pub unum: Option<u8>,
+    pub x: f64,
+    pub y: f64,
+    /// Heading, deg.
+    pub yaw_deg: f64,
 }
 
 /// How an attempt ended.
@@ -224,6 +370,8 @@ pub struct TrialResult {
     /// Wall seconds from the reset to the command (joining, settling).
     pub setup_seconds: f64,
     pub fouls: Vec<Foul>,
+    /// Every robot's place when the command went out.
+    pub start: Vec<StartPose>,
 }
 
 /// Why trials could not run.
@@ -352,6 +500,18 @@ impl Worker {
             )
             .await?;
         let setup_seconds = started.elapsed().as_secs_f64();
+        let start = self.monitor.last().map_or_else(Vec::new, |s| {
+            s.agents
+                .iter()
+                .map(|a| StartPose {
+                    side: a.side,
+                    unum: a.unum,
+                    x: a.position.x,
+                    y: a.position.y,
+                    yaw_deg: a.yaw.to_degrees(),
+                })
+                .collect()
+        });
         self.monitor.send_raw(spec.command.clone())?;
         let wall_limit = Duration::from_secs_f64(60.0 + 10.0 * spec.max_time);
         let mut t0: Option<f64> = None;
@@ -417,6 +577,7 @@ impl Worker {
             wall_seconds: started.elapsed().as_secs_f64(),
             setup_seconds,
             fouls,
+            start,
         };
         debug!(?result, "attempt done");
         Ok(result)
@@ -427,11 +588,22 @@ impl Worker {
 #[derive(Debug, Clone, Serialize)]
 pub struct TrialRun {
     pub name: String,
+    /// The setplay our players ran, with the values they ran it with.
+    pub setplay: Option<PlayedSetplay>,
     pub trials: Vec<TrialResult>,
     pub servers: usize,
     pub wall_seconds: f64,
     /// Wall seconds to start the servers (not part of any attempt).
     pub startup_seconds: f64,
+}
+
+/// What a run reports of its setplay.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlayedSetplay {
+    pub path: String,
+    /// Effective values (base + the definition's delta), by parameter.
+    pub values: Vec<(String, Vec<f64>)>,
+    pub options: Vec<String>,
 }
 
 /// Runs `n` attempts over `servers` local servers. `on_result` sees every
@@ -456,6 +628,11 @@ pub async fn run_kickoff_trials(
     let run = run_attempts(&spec.server, n, servers, &attempt, on_result).await?;
     Ok(TrialRun {
         name: spec.name.clone(),
+        setplay: spec.setplay.as_ref().map(|s| PlayedSetplay {
+            path: s.path.display().to_string(),
+            values: s.bound.values.clone(),
+            options: s.bound.options.clone(),
+        }),
         trials: run.results,
         servers: run.servers,
         wall_seconds: run.wall_seconds,
@@ -566,7 +743,42 @@ mod tests {
         team: &str,
         opponent: Option<&str>,
     ) -> Result<TrialSpec, String> {
-        TrialSpec::kickoff(d, Path::new("d.xml"), f, Path::new("f.xml"), team, opponent)
+        let dirs = [crate_dir().join("setplays")];
+        TrialSpec::kickoff(
+            d,
+            Path::new("d.xml"),
+            f,
+            Path::new("f.xml"),
+            &dirs,
+            team,
+            opponent,
+        )
+    }
+
+    fn crate_dir() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    }
+
+    /// Where a trial's brain for `spec` beams in BeforeKickOff (x, y).
+    fn beam_of(brains: &BrainFactory, spec: &PlayerSpec) -> Option<(f64, f64)> {
+        let mut b = brains(spec);
+        let side = if spec.side == Side::Left {
+            "left"
+        } else {
+            "right"
+        };
+        let msg = format!(
+            "(GS (unum {}) (team {side}) (t 0.00) (pm BeforeKickOff))",
+            spec.unum
+        );
+        b.perceive(&crate::protocol::parse(msg.as_bytes()).unwrap());
+        let mut out = String::new();
+        b.act(&mut out);
+        let rest = &out[out.find("(beam ")? + 6..];
+        let mut it = rest[..rest.find(')')?].split_whitespace();
+        let x = it.next()?.parse().ok()?;
+        let y = it.next()?.parse().ok()?;
+        Some((x, y))
     }
 
     const DECL: &str = include_str!("../../tests/fixtures/trainer/listing-3.1-declaration.xml");
@@ -603,5 +815,133 @@ mod tests {
         d3.players[3].team = "Third".into();
         assert!(kick(&d3, &f, "nao3d", None).is_err());
         assert!(kick(&d, &f, "MagmaOffenburg", None).is_err());
+    }
+
+    #[test]
+    fn the_players_play_the_definition_they_are_scored_for() {
+        let (d, _) = seed();
+        let hand = parse_definition(
+            Path::new("k.xml"),
+            include_str!("../../tests/fixtures/trainer/kickoff-definition.xml"),
+        )
+        .unwrap();
+        let mut zero = hand.clone();
+        for p in &mut zero.parameters {
+            p.values.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let data = PlayerData::load(&crate_dir()).unwrap();
+        let beams = |f: &Definition| {
+            let s = kick(&d, f, "nao3d", None).unwrap();
+            let sp = s.setplay.as_ref().expect("the declared setplay");
+            assert_eq!(sp.bound.setplay.name, "Pass and Kick");
+            let brains = s.brains(data.clone());
+            let b: Vec<Option<(f64, f64)>> =
+                s.players.iter().map(|p| beam_of(&brains, p)).collect();
+            (s, b)
+        };
+        let (s0, b0) = beams(&zero);
+        let (s1, b1) = beams(&hand);
+        // of the declared players, unum 11 is the passer: beside the ball at
+        // its base (-0.3, 0), then with the hand-written delta (0.1, -0.2);
+        // unum 6 the kicker (in a match it would be unum 10, whose place is
+        // nearer), at (-2.6, -1.6), then + (-0.5, 0.25)
+        assert_eq!((s0.players[0].unum, s0.players[1].unum), (11, 6));
+        let near = |b: Option<(f64, f64)>, x: f64, y: f64| {
+            b.is_some_and(|(bx, by)| (bx - x).abs() < 1e-6 && (by - y).abs() < 1e-6)
+        };
+        assert!(near(b0[0], -0.3, 0.0), "{b0:?}");
+        assert!(near(b1[0], -0.2, -0.2), "{b1:?}");
+        assert!(near(b0[1], -2.6, -1.6), "{b0:?}");
+        assert!(near(b1[1], -3.1, -1.35), "{b1:?}");
+        // the opponents run no setplay: the same beam whatever the values
+        assert_eq!(b0[2..], b1[2..]);
+        // and the pass target the players are given moved with the values
+        let pass = |s: &TrialSpec| {
+            s.setplay.as_ref().and_then(|sp| {
+                sp.bound
+                    .values
+                    .iter()
+                    .find(|(n, _)| n == "PositionBallPass")
+                    .map(|(_, v)| v.clone())
+            })
+        };
+        for (s, want) in [(&s0, [-2.3, -1.45]), (&s1, [-1.3, -1.45])] {
+            let got = pass(s).unwrap();
+            assert!(
+                got.len() == 2
+                    && (got[0] - want[0]).abs() < 1e-9
+                    && (got[1] - want[1]).abs() < 1e-9,
+                "{got:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_declaration_with_parameters_needs_its_setplay() {
+        let (d, f) = seed();
+        let e = TrialSpec::kickoff(
+            &d,
+            Path::new("d.xml"),
+            &f,
+            Path::new("f.xml"),
+            &[crate_dir().join("tests/fixtures/trainer")],
+            "nao3d",
+            None,
+        )
+        .unwrap_err();
+        assert!(
+            e.starts_with("d.xml:2: no setplay named \"Pass and Kick\""),
+            "{e}"
+        );
+        // a declaration without parameters plays without one
+        let dir = crate_dir().join("tests/fixtures/trainer");
+        let s = TrialSpec::kickoff_files(
+            Some(&dir.join("thrown-ball-declaration.xml")),
+            "",
+            &dir.join("empty-definition.xml"),
+            &crate_dir(),
+            "nao3d",
+            None,
+        )
+        .unwrap();
+        assert!(s.setplay.is_none());
+    }
+
+    #[test]
+    fn the_repository_kickoff_definitions_make_trials() {
+        let dir = crate_dir().join("setplays");
+        for (decl, def, name) in [
+            (
+                "kickoff-high.declaration.xml",
+                "kickoff-high.definition.xml",
+                "High-Level Kick-Off",
+            ),
+            (
+                "kickoff-mixed.declaration.xml",
+                "kickoff-mixed.definition.xml",
+                "Pass and Kick",
+            ),
+        ] {
+            for decl in [Some(dir.join(decl)), None] {
+                let s = TrialSpec::kickoff_files(
+                    decl.as_deref(),
+                    crate::trainer::cli::DEFAULT_DECLARATION,
+                    &dir.join(def),
+                    Path::new("/nonexistent"),
+                    "nao3d",
+                    None,
+                );
+                if decl.is_none() && name != "Pass and Kick" {
+                    // listing 3.1 declares the mixed-level parameters
+                    assert!(s.is_err());
+                    continue;
+                }
+                let s = s.unwrap_or_else(|e| panic!("{def}: {e}"));
+                let sp = s.setplay.unwrap();
+                assert_eq!(sp.bound.setplay.name, name);
+                assert!(sp.path.starts_with(&dir), "{:?}", sp.path);
+                assert_eq!(s.players.len(), 4);
+            }
+        }
     }
 }
