@@ -12,6 +12,7 @@
 //! ([`super::walk_bench`]), `getup` ([`super::getup_bench`]).
 
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
@@ -197,6 +198,11 @@ pub trait RobotBench {
     fn footer(&self, _report: &BenchReport) -> Option<String> {
         None
     }
+    /// The column whose histogram follows the table and goes into
+    /// `--plot` (a trial's fitness); none by default.
+    fn histogram_column(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// How many trials of which robot a bench runs, and where.
@@ -206,6 +212,8 @@ pub struct BenchRun<'a> {
     pub trials: usize,
     pub servers: usize,
     pub common: &'a CommonArgs,
+    /// Draw the histogram of [`RobotBench::histogram_column`] into this PNG.
+    pub plot: Option<PathBuf>,
 }
 
 /// The column the runner appends to every row: wall seconds of the trial,
@@ -326,19 +334,48 @@ pub fn run_robot_bench<B: RobotBench>(
             return ExitCode::FAILURE;
         }
     };
-    let out = std::io::stdout();
-    let mut out = out.lock();
-    if report.write(&mut out, run.common.json).is_err() {
-        return ExitCode::FAILURE;
-    }
-    if !run.common.json {
-        if let Some(text) = bench.footer(&report) {
-            if writeln!(out, "{text}").is_err() {
-                return ExitCode::FAILURE;
-            }
+    if let (Some(path), Some((name, summary))) = (&run.plot, histogram(bench, &report)) {
+        let title = format!("{} {name} ({} trials)", report.bench, report.rows.len());
+        if let Err(e) = super::plot::histogram_png(path, summary, &title) {
+            error!("{}: {e}", path.display());
+            return ExitCode::FAILURE;
         }
     }
+    let out = std::io::stdout();
+    if write_bench(bench, &report, run.common.json, &mut out.lock()).is_err() {
+        return ExitCode::FAILURE;
+    }
     ExitCode::SUCCESS
+}
+
+/// The name and summary of the bench's histogram column, if it has one.
+fn histogram<'r, B: RobotBench>(
+    bench: &B,
+    report: &'r BenchReport,
+) -> Option<(&'r str, &'r Summary)> {
+    let c = bench.histogram_column()?;
+    Some((report.columns.get(c)?.as_str(), report.summary.get(c)?))
+}
+
+/// A bench's output: `--json`, or the table, the histogram of its
+/// histogram column and its footer.
+pub fn write_bench<B: RobotBench>(
+    bench: &B,
+    report: &BenchReport,
+    json: bool,
+    out: &mut impl Write,
+) -> std::io::Result<()> {
+    report.write(out, json)?;
+    if json {
+        return Ok(());
+    }
+    if let Some((name, summary)) = histogram(bench, report) {
+        write!(out, "{name} histogram:\n{}", summary.histogram_text(40))?;
+    }
+    if let Some(text) = bench.footer(report) {
+        writeln!(out, "{text}")?;
+    }
+    Ok(())
 }
 
 /// The one robot a single-player bench fields: our unum 2 on the left,
@@ -477,12 +514,13 @@ fn run_stand(a: StandArgs) -> ExitCode {
         trials: a.trials,
         servers: a.servers,
         common: &a.common,
+        plot: None,
     };
     run_robot_bench(&bench, &run, &data.brains())
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -514,11 +552,20 @@ mod tests {
     }
 
     fn sample(time: f64, z: f64, up_z: f64) -> (Snapshot, AgentPose) {
+        let (mut s, mut a) = sample_at(time, 0.0, z);
+        a.up = nalgebra::Vector3::new((1.0 - up_z * up_z).sqrt(), 0.0, up_z);
+        s.agents = vec![a];
+        (s, a)
+    }
+
+    /// A PlayOn sample of the bench robot upright at (x, 0, z), facing +x.
+    pub(crate) fn sample_at(time: f64, x: f64, z: f64) -> (Snapshot, AgentPose) {
+        let up_z: f64 = 1.0;
         let a = AgentPose {
             side: Some(Side::Left),
             unum: Some(2),
             robot_type: Some(0),
-            position: nalgebra::Vector3::new(0.0, 0.0, z),
+            position: nalgebra::Vector3::new(x, 0.0, z),
             yaw: 0.0,
             up: nalgebra::Vector3::new((1.0 - up_z * up_z).sqrt(), 0.0, up_z),
             forward: nalgebra::Vector3::new(0.0, 1.0, 0.0),

@@ -285,3 +285,43 @@ fn write_table(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::
 pub use bench::{run_bench, BenchArgs};
 pub use monitor_cmd::{run_monitor, MonitorArgs};
 pub use referee::{run_referee, RefereeArgs};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(subcommand)]
+        what: TrialKind,
+    }
+
+    #[test]
+    fn both_trials_take_the_issues_flags() {
+        let flags = [
+            "--definition",
+            "d.xml",
+            "--trials",
+            "7",
+            "--servers",
+            "2",
+            "--json",
+            "--plot",
+            "h.png",
+        ];
+        for kind in ["kickoff", "walk"] {
+            let head = ["trial", kind];
+            let cli = Cli::try_parse_from(head.iter().chain(&flags))
+                .unwrap_or_else(|e| panic!("{kind}: {e}"));
+            let (trials, servers, json, plot) = match &cli.what {
+                TrialKind::Kickoff(a) => (a.trials, a.servers, a.common.json, a.plot.clone()),
+                TrialKind::Walk(a) => (a.trials, a.servers, a.common.json, a.plot.clone()),
+            };
+            assert_eq!((trials, servers, json), (7, 2, true), "{kind}");
+            assert_eq!(plot, Some(PathBuf::from("h.png")), "{kind}");
+        }
+        let e = Cli::try_parse_from(["trial", "walk", "--definition", "d", "--bogus"]);
+        assert!(e.is_err());
+    }
+}

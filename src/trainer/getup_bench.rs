@@ -287,6 +287,7 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         trials: a.trials,
         servers: a.servers,
         common: &a.common,
+        plot: None,
     };
     run_robot_bench(&bench, &run, &data.brains())
 }

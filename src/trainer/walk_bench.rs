@@ -77,6 +77,9 @@ pub struct WalkTrialArgs {
     pub servers: usize,
     #[command(flatten)]
     pub common: CommonArgs,
+    /// Draw the fitness histogram into this PNG.
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 /// Metres taken off the fitness of a trial that ends in a fall.
@@ -107,7 +110,7 @@ pub fn run_walk_trial(t: WalkTrialArgs) -> ExitCode {
         servers: t.servers,
         common: t.common,
     };
-    run_walk_with(a, Some(set), "trial walk")
+    run_walk_with(a, Some(set), "trial walk", t.plot)
 }
 
 /// The walk bench's columns (the runner appends `wall_s`).
@@ -395,6 +398,10 @@ impl RobotBench for WalkBench {
         })
     }
 
+    fn histogram_column(&self) -> Option<usize> {
+        self.fitness.then_some(0)
+    }
+
     fn track(&self, index: usize) -> WalkBenchTrack {
         if self.pose_mode() {
             WalkBenchTrack::Pose(PoseTrack::new(
@@ -414,13 +421,14 @@ impl RobotBench for WalkBench {
 }
 
 pub fn run_walk(a: WalkArgs) -> ExitCode {
-    run_walk_with(a, None, "walk")
+    run_walk_with(a, None, "walk", None)
 }
 
 fn run_walk_with(
     a: WalkArgs,
     walk: Option<crate::skills::walk::WalkParameterSet>,
     name: &str,
+    plot: Option<std::path::PathBuf>,
 ) -> ExitCode {
     let Some(robot_type) = RobotType::new(a.robot_type) else {
         return ExitCode::from(2);
@@ -469,6 +477,7 @@ fn run_walk_with(
         trials: a.trials,
         servers: a.servers,
         common: &common,
+        plot,
     };
     let bench = WalkBench {
         name: name.to_owned(),
@@ -549,5 +558,84 @@ mod tests {
         t.add(0.0, 0.0, 0.0, 0.0, false, d);
         t.add(2.0, -0.8, 0.0, 0.0, false, d);
         assert!((t.along - 0.8).abs() < 1e-9);
+    }
+
+    fn trial_walk_bench() -> WalkBench {
+        WalkBench {
+            name: "trial walk".into(),
+            args: WalkArgs {
+                robot_type: 0,
+                direction: WalkDirection::Forward,
+                speed: 10.0,
+                distance: f64::INFINITY,
+                seconds: 10.0,
+                trials: 3,
+                servers: 1,
+                common: CommonArgs {
+                    json: false,
+                    data: ".".into(),
+                    server_binary: None,
+                },
+            },
+            dir: [1.0, 0.0],
+            start: [-9.0, -3.0, 0.0],
+            fitness: true,
+        }
+    }
+
+    #[test]
+    fn the_trial_walk_prints_rows_a_summary_and_the_fitness_histogram() {
+        let b = trial_walk_bench();
+        let mut columns = b.columns();
+        assert_eq!(columns[0], "fitness");
+        columns.push(crate::trainer::bench::WALL_COLUMN);
+        // a trial's values come from its track: fitness first
+        let mut track = b.track(0);
+        let (s, a) = (0..=50)
+            .map(|k| {
+                let x = -9.0 + 0.02 * f64::from(k);
+                crate::trainer::bench::tests::sample_at(f64::from(k) * 0.2, x, 0.36)
+            })
+            .inspect(|(s, a)| {
+                track.add(s, a);
+            })
+            .last()
+            .unwrap();
+        assert!(track.add(&s, &a), "10 s walked");
+        let v = track.values();
+        assert!(
+            (v[0] - 1.0).abs() < 1e-9 && (v[3] - 1.0).abs() < 1e-9,
+            "{v:?}"
+        );
+        let row = |trial, f: f64| BenchRow {
+            trial,
+            server: 0,
+            values: vec![f, 0.0, 0.1, f, 0.0, 0.0, 10.0, 2.0],
+        };
+        let report = crate::trainer::bench::BenchReport::new(
+            b.name(),
+            b.settings(&[]),
+            &columns,
+            vec![row(0, 1.0), row(1, 2.0), row(2, -3.0)],
+            1,
+            6.0,
+        );
+        let mut out = Vec::new();
+        crate::trainer::bench::write_bench(&b, &report, false, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("bench trial walk: "), "{text}");
+        assert!(text.contains("fitness histogram:"), "{text}");
+        for w in ["mean", "sd", "min", "max", "[  -3.000,"] {
+            assert!(text.contains(w), "{w}: {text}");
+        }
+        assert_eq!(report.summary[0].min, -3.0);
+        let mut out = Vec::new();
+        crate::trainer::bench::write_bench(&b, &report, true, &mut out).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        assert_eq!(v["columns"][0], "fitness");
+        assert_eq!(
+            v["summary"][0]["histogram"].as_array().map(Vec::len),
+            Some(10)
+        );
     }
 }
