@@ -127,7 +127,7 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
         return;
     }
     // listing 3.1's players: ours are 11 (passer) and 6 (kicker); the
-    // definition moves the passer by (0.1, -0.2) from its base beside the
+    // definition moves the passer by (-0.1, -0.2) from its base beside the
     // ball (-0.3, 0) and the kicker by (-0.5, 0.25) from (-2.6, -1.6)
     let decl = fixture("listing-3.1-declaration.xml");
     let def = fixture("kickoff-definition.xml");
@@ -161,7 +161,7 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
                 .map(|p| (p.x, p.y))
                 .unwrap_or_else(|| panic!("unum {unum} not on the field: {t:?}"))
         };
-        for (unum, want) in [(11, (-0.2, -0.2)), (6, (-3.1, -1.35))] {
+        for (unum, want) in [(11, (-0.4, -0.2)), (6, (-3.1, -1.35))] {
             let (x, y) = at(unum);
             let d = ((x - want.0).powi(2) + (y - want.1).powi(2)).sqrt();
             assert!(

@@ -69,6 +69,28 @@ pub struct Decision {
 const BEAM_AGAIN_M: f64 = 0.05;
 const BEAM_AGAIN_DEG: f64 = 3.0;
 
+/// How far behind the half-way line a beam puts the torso at least, m.
+/// In `BeforeKickOff` (and after a goal) the server moves every player
+/// whose body's bounding rectangle reaches into the opponents' half by
+/// 2.2-4.4 m further back (rcssserver3d 0.7.2,
+/// `SoccerRuleAspect::UpdateBeforeKickOff` and `ClearPlayersBeforeKickOff`:
+/// `ClearPlayers(mRightHalf, FreeKickMoveDist, TI_LEFT)` on the agent's
+/// bounding rectangle, not its torso). A standing NAO's feet, arms and hands
+/// reach up to about 0.15 m from the torso centre in any heading; a kick-off
+/// place nearer the line than this margin is a place the server punishes.
+pub const BEAM_OWN_HALF_MARGIN_M: f64 = 0.3;
+
+/// `b` kept where the server lets it stay before a kick-off: the torso at
+/// least [`BEAM_OWN_HALF_MARGIN_M`] inside the own half (team frame: own
+/// half is x < 0) and on the field.
+pub fn legal_beam(b: Beam) -> Beam {
+    Beam {
+        x: b.x.clamp(-field::HALF_LENGTH, -BEAM_OWN_HALF_MARGIN_M),
+        y: b.y.clamp(-field::HALF_WIDTH, field::HALF_WIDTH),
+        rotation_deg: b.rotation_deg,
+    }
+}
+
 /// One player's strategy state.
 #[derive(Debug, Clone)]
 pub struct Strategy {
@@ -136,7 +158,9 @@ impl Strategy {
             None => self.normal_play(world, mode, cycle.map(|c| c.play_mode)),
         };
         let beam = match (beam_to, mode) {
-            (Some(b), Some(m)) if beam_mode && world.game.side.is_some() => self.beam_once(m, b),
+            (Some(b), Some(m)) if beam_mode && world.game.side.is_some() => {
+                self.beam_once(m, legal_beam(b))
+            }
             _ => None,
         };
         Decision { order, beam, say }
@@ -260,5 +284,53 @@ mod tests {
         w.update(&parse(b"(GS (t 0.00) (pm PlayOn))").unwrap());
         // not localized: nobody walks to the ball
         assert_eq!(s.decide(&w).order, Order::Stand);
+    }
+
+    #[test]
+    fn beams_keep_the_body_out_of_the_opponents_half() {
+        // a setplay place 0.1 m behind the line (which the server would
+        // punish by 2.2-4.4 m) becomes 0.3 m behind it; the heading stays
+        let near_line = Beam {
+            x: -0.1,
+            y: -0.2,
+            rotation_deg: 30.0,
+        };
+        let b = legal_beam(near_line);
+        assert_eq!(
+            (b.x, b.y, b.rotation_deg),
+            (-BEAM_OWN_HALF_MARGIN_M, -0.2, 30.0)
+        );
+        // in the opponents' half or off the field: back inside
+        let b = legal_beam(Beam {
+            x: 3.0,
+            y: 12.0,
+            rotation_deg: 0.0,
+        });
+        assert_eq!((b.x, b.y), (-BEAM_OWN_HALF_MARGIN_M, field::HALF_WIDTH));
+        let b = legal_beam(Beam {
+            x: -20.0,
+            y: -12.0,
+            rotation_deg: 0.0,
+        });
+        assert_eq!((b.x, b.y), (-field::HALF_LENGTH, -field::HALF_WIDTH));
+        // a legal place is untouched
+        let far = Beam {
+            x: -2.6,
+            y: -1.6,
+            rotation_deg: 45.0,
+        };
+        assert_eq!(legal_beam(far), far);
+    }
+
+    #[test]
+    fn decide_sends_the_legal_beam() {
+        let mut places = vec![[-5.0, 0.0, 0.0]; 11];
+        places[8] = [-0.05, 0.5, 0.0];
+        let f = BeamFormation { positions: places };
+        let mut s = Strategy::new(f);
+        let mut w = World::new(WorldConfig::default());
+        w.update(&parse(b"(GS (unum 9) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
+        let b = s.decide(&w).beam.unwrap();
+        assert_eq!((b.x, b.y), (-BEAM_OWN_HALF_MARGIN_M, 0.5));
     }
 }
