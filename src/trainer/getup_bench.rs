@@ -59,6 +59,10 @@ pub struct GetUpArgs {
     /// seconds after it came to lie, s.
     #[arg(long, default_value_t = 10.0)]
     pub limit: f64,
+    /// Append one CSV line a monitor sample (trial, game time, torso
+    /// height, up.z, forward.z) to this file: where a motion fails.
+    #[arg(long)]
+    pub trace: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub common: CommonArgs,
 }
@@ -150,6 +154,7 @@ async fn getup_attempt(
     spec: &PlayerSpec,
     brains: &BrainFactory,
     limit: f64,
+    mut trace: Option<(usize, &mut String)>,
 ) -> Result<Vec<f64>, TrialError> {
     let started = Instant::now();
     let players = w
@@ -175,6 +180,14 @@ async fn getup_attempt(
             });
         };
         track.add(s.time, p.position.z, p.up.z);
+        if let Some((trial, out)) = trace.as_mut() {
+            use std::fmt::Write;
+            let _ = writeln!(
+                out,
+                "{trial},{:.2},{:.3},{:.3},{:.3}",
+                s.time, p.position.z, p.up.z, p.forward.z
+            );
+        }
         if track.lying_at.is_some() && track.time.is_none() {
             track.min_forward_z = track.min_forward_z.min(p.forward.z);
         }
@@ -251,12 +264,17 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
     let settings = bench_servers(&a.common);
     let bar = progress(a.trials, "getup");
     let limit = a.limit;
+    let traces = std::cell::RefCell::new(String::new());
+    let tracing_on = a.trace.is_some();
     let attempt = |mut w: Worker,
-                   _index: usize|
+                   index: usize|
      -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
-        let (spec, brains) = (&spec, &brains);
+        let (spec, brains, traces) = (&spec, &brains, &traces);
         Box::pin(async move {
-            let r = getup_attempt(&mut w, spec, brains, limit).await;
+            let mut lines = String::new();
+            let trace = tracing_on.then_some((index, &mut lines));
+            let r = getup_attempt(&mut w, spec, brains, limit, trace).await;
+            traces.borrow_mut().push_str(&lines);
             (w, r)
         })
     };
@@ -264,6 +282,14 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         &settings, a.trials, a.servers, &bar, &attempt,
     ));
     bar.finish_and_clear();
+    if let Some(path) = &a.trace {
+        let mut text = "trial,time_s,z_m,up_z,forward_z\n".to_owned();
+        text.push_str(&traces.borrow());
+        if let Err(e) = std::fs::write(path, text) {
+            error!("{}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
     let (rows, servers, wall) = match run {
         Ok(r) => r,
         Err(e) => {
