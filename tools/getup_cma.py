@@ -115,16 +115,39 @@ def emit(motion):
     return "\n".join(out) + "\n"
 
 
-def apply(base, space, p):
+def apply(base, space, p, override_type=None):
+    """The base motion with the values `p`; with `override_type`, as a
+    [[frame.override]] for that type only (replacing one it had)."""
     m = copy.deepcopy(base)
     frames = {f.get("name"): f for f in m["frame"]}
     for (frame, key, _, _, _), v in zip(space, p):
         f = frames[frame]
+        if override_type is not None:
+            overrides = f.setdefault("override", [])
+            o = next((o for o in overrides if o.get("types") == [override_type]), None)
+            if o is None:
+                o = {"types": [override_type]}
+                overrides.append(o)
+            f = o
         if key == "duration":
             f["duration"] = round(v, 3)
         else:
             f.setdefault("joints", {})[key] = round(v, 1)
     return m
+
+
+def start_values(base, space, override_type):
+    """Where the search starts: the value the type plays now."""
+    frames = {f.get("name"): f for f in base["frame"]}
+    out = []
+    for frame, key, x0, _, _ in space:
+        f = frames[frame]
+        v = f.get("duration") if key == "duration" else f.get("joints", {}).get(key, x0)
+        for o in f.get("override", []):
+            if override_type in o.get("types", []):
+                v = o.get("duration", v) if key == "duration" else o.get("joints", {}).get(key, v)
+        out.append(v)
+    return out
 
 
 def main():
@@ -139,6 +162,9 @@ def main():
     ap.add_argument("--limit", type=float, default=4.0)
     ap.add_argument("--sigma", type=float, default=0.15)
     ap.add_argument("--popsize", type=int, default=10)
+    ap.add_argument("--override-type", type=int, default=None,
+                    help="search [[frame.override]]s for this type only (implies --types T)")
+    ap.add_argument("--trials", type=int, default=1)
     a = ap.parse_args()
     space = SPECS[a.spec or a.side]
     name = f"getup_{a.side}.toml"
@@ -152,35 +178,38 @@ def main():
     with open(base_path, "rb") as fh:
         base = tomllib.load(fh)
     types = [int(t) for t in a.types.split(",")]
+    if a.override_type is not None:
+        types = [a.override_type]
     log = open(os.path.join(a.work, "search.log"), "a")
     lo = [s[3] for s in space]
     hi = [s[4] for s in space]
     enc = lambda p: [(v - l) / (h - l) for v, l, h in zip(p, lo, hi)]
     dec = lambda x: [l + min(1, max(0, v)) * (h - l) for v, l, h in zip(x, lo, hi)]
-    p0 = [s[2] for s in space]
+    p0 = start_values(base, space, a.override_type)
     best_path = os.path.join(a.work, "best.json")
     if os.path.exists(best_path):
         p0 = json.load(open(best_path))["p"]
 
     def score(p):
         with open(os.path.join(a.work, "motions", name), "w") as fh:
-            fh.write(emit(apply(base, space, p)))
+            fh.write(emit(apply(base, space, p, a.override_type)))
         total, rows = 0.0, []
         for t in types:
             r = subprocess.run([a.bin, "bench", "getup", "--type", str(t), "--side", a.side,
-                                "--trials", "1", "--limit", str(a.limit), "--json",
+                                "--trials", str(a.trials), "--limit", str(a.limit), "--json",
                                 "--data", a.work], capture_output=True, text=True, timeout=300)
             try:
-                v = json.loads(r.stdout)["rows"][0]["values"]
+                vs = [row["values"] for row in json.loads(r.stdout)["rows"]]
             except Exception:
                 print("bench failed:", r.stderr[-500:], file=log, flush=True)
                 return 1e3, []
-            rows.append(v)
-            if v[0] == 1.0:
-                total += v[1]
-            else:
-                total += 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
-        return total / len(types), rows
+            for v in vs:
+                rows.append(v)
+                if v[0] == 1.0:
+                    total += v[1]
+                else:
+                    total += 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
+        return total / max(1, len(rows)), rows
 
     es = cma.CMAEvolutionStrategy(enc(p0), a.sigma,
                                   {"bounds": [0, 1], "popsize": a.popsize, "verbose": -9})
@@ -205,7 +234,7 @@ def main():
         es.tell(xs, fs)
     p = json.load(open(best_path))["p"]
     with open(os.path.join(a.work, "motions", name), "w") as fh:
-        fh.write(emit(apply(base, space, p)))
+        fh.write(emit(apply(base, space, p, a.override_type)))
     print("final", fb, file=log, flush=True)
 
 
