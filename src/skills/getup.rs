@@ -587,8 +587,6 @@ mod tests {
     fn builtin_motion_files_are_valid_and_end_standing() {
         let m = GetUpMotions::builtin().unwrap();
         let stand = crate::skills::stand::StandPose::builtin().targets();
-        // getup_back rolls onto the face and lies flat (getup_front rises
-        // from there); it is checked for validity and length only
         for motion in [&m.front, &m.back] {
             for t in RobotType::ALL {
                 let mut p = KeyframePlayer::start(motion, t, false);
@@ -604,18 +602,15 @@ mod tests {
                 let last = last.unwrap();
                 assert_eq!(last.progress, Progress::Finished);
                 // the get-ups end in the stand pose, the base of every skill
-                for j in JointId::ALL
-                    .into_iter()
-                    .filter(|_| motion.name != "getup_back")
-                {
+                for j in JointId::ALL {
                     if let (Some(a), Some(b)) = (last.targets[j], stand[j]) {
                         assert!((a - b).abs() < 1e-9, "{} {j:?}", motion.name);
                     }
                 }
                 let d = motion.duration(t);
                 // the best teams' get-ups take 0.8-1.0 s (docs/peers.md);
-                // ours are slower until tuned live, but not absurd
-                assert!(d > 0.5 && d < 4.0, "{} lasts {d} s", motion.name);
+                // a motion of ours over 2.5 s could not meet issue 5's 1.2 s
+                assert!(d > 0.5 && d < 2.5, "{} lasts {d} s", motion.name);
             }
         }
     }

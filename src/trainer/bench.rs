@@ -60,8 +60,20 @@ pub struct StandArgs {
     /// Local servers.
     #[arg(long, default_value_t = 1)]
     pub servers: usize,
+    /// The pose to hold: the stand, or the blocking wall's crouch
+    /// (`Order::Crouch`, params/crouch.toml; issue 5: held 10 s, no fall).
+    #[arg(long, value_enum, default_value_t = HoldPose::Stand)]
+    pub pose: HoldPose,
     #[command(flatten)]
     pub common: CommonArgs,
+}
+
+/// What `nao3d bench stand` holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HoldPose {
+    Stand,
+    Crouch,
 }
 
 /// One trial's measurements, by column.
@@ -364,6 +376,7 @@ pub struct StandBench {
     pub robot_type: u8,
     pub seconds: f64,
     pub trials: usize,
+    pub pose: HoldPose,
 }
 
 /// The stand bench's columns (the runner appends `wall_s`).
@@ -434,7 +447,10 @@ impl RobotBench for StandBench {
     }
 
     fn settings(&self, _rows: &[BenchRow]) -> serde_json::Value {
-        serde_json::json!({"type": self.robot_type, "seconds": self.seconds, "trials": self.trials})
+        serde_json::json!({
+            "type": self.robot_type, "seconds": self.seconds, "trials": self.trials,
+            "pose": self.pose,
+        })
     }
 
     fn settle_updates(&self) -> u32 {
@@ -459,14 +475,18 @@ fn run_stand(a: StandArgs) -> ExitCode {
         error!("--type 0..4 and a positive --seconds, please");
         return ExitCode::from(2);
     };
-    let data = match load_player_data(&a.common) {
+    let mut data = match load_player_data(&a.common) {
         Ok(d) => d,
         Err(code) => return code,
     };
+    if a.pose == HoldPose::Crouch {
+        data.order = Some(crate::strategy::Order::Crouch);
+    }
     let bench = StandBench {
         robot_type: a.robot_type,
         seconds: a.seconds,
         trials: a.trials,
+        pose: a.pose,
     };
     let run = BenchRun {
         robot_type,
@@ -480,6 +500,36 @@ fn run_stand(a: StandArgs) -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(clap::Parser)]
+    struct Cli {
+        #[command(subcommand)]
+        what: BenchKind,
+    }
+
+    fn stand_args(args: &[&str]) -> Result<StandArgs, clap::Error> {
+        use clap::Parser;
+        let all = ["bench", "stand"].iter().chain(args).copied();
+        match Cli::try_parse_from(all)?.what {
+            BenchKind::Stand(a) => Ok(a),
+            _ => unreachable!("parsed the stand subcommand"),
+        }
+    }
+
+    #[test]
+    fn stand_bench_holds_the_stand_or_the_crouch() {
+        assert_eq!(stand_args(&[]).unwrap().pose, HoldPose::Stand);
+        let a = stand_args(&["--pose", "crouch", "--seconds", "10"]).unwrap();
+        assert_eq!((a.pose, a.seconds), (HoldPose::Crouch, 10.0));
+        assert!(stand_args(&["--pose", "lying"]).is_err());
+        let b = StandBench {
+            robot_type: 1,
+            seconds: 10.0,
+            trials: 2,
+            pose: a.pose,
+        };
+        assert_eq!(b.settings(&[])["pose"], "crouch");
+    }
 
     #[test]
     fn report_summarises_each_column() {
