@@ -20,7 +20,7 @@ use crate::skills::walk::{
 };
 use crate::strategy::behaviour::BehaviourParams;
 use crate::strategy::formation::BeamFormation;
-use crate::strategy::{own_pose, Decision, Order, Strategy};
+use crate::strategy::{own_pose, Decision, FallDirection, Order, Strategy};
 use crate::world::{World, WorldConfig};
 
 /// Players farther than this are no obstacles to the walk-to path, m.
@@ -325,8 +325,8 @@ impl Brain {
             return Some((step.targets, Some(step.speeds)));
         }
         match order {
-            Order::Fall { forward } if !self.fall.fell_on_order && !self.beam_allowed() => {
-                Some((fall_pose(&self.stand, forward), None))
+            Order::Fall { direction } if !self.fall.fell_on_order && !self.beam_allowed() => {
+                Some((fall_pose(&self.stand, direction), None))
             }
             _ => None,
         }
@@ -499,21 +499,51 @@ fn kick_behaviour(
 /// The stand pose with the ankles and hips driven so that the robot tips
 /// over forward (`forward`) or backward: the get-up bench's deliberate
 /// fall (the same push examples/motion_live used live).
-fn fall_pose(stand: &StandPose, forward: bool) -> Joints<Option<f64>> {
+fn fall_pose(stand: &StandPose, direction: FallDirection) -> Joints<Option<f64>> {
     use crate::protocol::JointId;
-    let (ankle, hip) = if forward {
-        (60.0, 60.0)
-    } else {
-        (-45.0, -20.0)
-    };
     let mut t = stand.targets();
-    for (j, deg) in [
-        (JointId::LeftAnklePitch, ankle),
-        (JointId::LeftHipPitch, hip),
-    ] {
-        let v: f64 = deg;
-        t[j] = Some(v.to_radians());
-        t[j.mirrored()] = Some(v.to_radians());
+    let mut set = |j: JointId, deg: f64| t[j] = Some(deg.to_radians());
+    match direction {
+        // ankles and hips pitch the body over the toes or the heels
+        FallDirection::Forward | FallDirection::Backward => {
+            let (ankle, hip) = if direction == FallDirection::Forward {
+                (60.0, 60.0)
+            } else {
+                (-45.0, -20.0)
+            };
+            for j in [JointId::LeftAnklePitch, JointId::LeftHipPitch] {
+                let deg = if j == JointId::LeftAnklePitch {
+                    ankle
+                } else {
+                    hip
+                };
+                set(j, deg);
+                set(j.mirrored(), deg);
+            }
+        }
+        // hips and ankles roll the body over one foot's outer edge (the
+        // values examples/motion_live used live, in degrees)
+        FallDirection::Left | FallDirection::Right => {
+            let (near, far) = if direction == FallDirection::Left {
+                (JointId::LeftHipRoll, JointId::RightHipRoll)
+            } else {
+                (JointId::RightHipRoll, JointId::LeftHipRoll)
+            };
+            let s = if direction == FallDirection::Left {
+                1.0
+            } else {
+                -1.0
+            };
+            set(near, s * 34.4);
+            set(far, s * 22.9);
+            let (near_a, far_a) = if direction == FallDirection::Left {
+                (JointId::LeftAnkleRoll, JointId::RightAnkleRoll)
+            } else {
+                (JointId::RightAnkleRoll, JointId::LeftAnkleRoll)
+            };
+            set(near_a, -s * 34.4);
+            set(far_a, -s * 22.9);
+        }
     }
     t
 }
@@ -609,7 +639,9 @@ mod tests {
     #[test]
     fn a_fall_order_tips_the_robot_over_once() {
         let mut b = brain();
-        b.set_order(Order::Fall { forward: true });
+        b.set_order(Order::Fall {
+            direction: FallDirection::Forward,
+        });
         b.perceive(
             &parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))(HJ (n llj5) (ax 20.00))")
                 .unwrap(),
@@ -620,7 +652,40 @@ mod tests {
         assert!(out.contains("(lle5 ") && !out.contains("(lle5 0)"), "{out}");
         // once fall handling has had the joints, the order is spent
         b.fall.fell_on_order = true;
-        assert!(b.fall_handling(Order::Fall { forward: true }).is_none());
+        assert!(b
+            .fall_handling(Order::Fall {
+                direction: FallDirection::Forward,
+            })
+            .is_none());
+    }
+
+    #[test]
+    fn side_falls_roll_the_hips_over_one_foot_mirrored() {
+        use crate::protocol::JointId;
+        let stand = StandPose::builtin();
+        let left = fall_pose(&stand, FallDirection::Left);
+        let right = fall_pose(&stand, FallDirection::Right);
+        let deg = |t: &Joints<Option<f64>>, j: JointId| t[j].unwrap().to_degrees();
+        // the left hip rolls out (positive), the left ankle the other way
+        assert!(deg(&left, JointId::LeftHipRoll) > 20.0);
+        assert!(deg(&left, JointId::LeftAnkleRoll) < -20.0);
+        for j in [JointId::LeftHipRoll, JointId::LeftAnkleRoll] {
+            assert!(
+                (deg(&left, j) + deg(&right, j.mirrored())).abs() < 1e-9,
+                "{j:?}"
+            );
+        }
+        // within the joints' ranges (the controller would clip otherwise)
+        for t in [&left, &right] {
+            for (j, v) in t.iter() {
+                let (lo, hi) = j.range();
+                assert!(v.is_none_or(|v| v >= lo && v <= hi), "{j:?}");
+            }
+        }
+        // forward and backward still pitch the ankles opposite ways
+        let f = fall_pose(&stand, FallDirection::Forward);
+        let b = fall_pose(&stand, FallDirection::Backward);
+        assert!(deg(&f, JointId::LeftAnklePitch) > 0.0 && deg(&b, JointId::LeftAnklePitch) < 0.0);
     }
 
     #[test]

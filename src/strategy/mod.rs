@@ -51,9 +51,22 @@ pub enum Order {
     Crouch,
     /// Approach the ball and kick it (skills::kick).
     Kick(KickOrder),
-    /// Fall over on purpose, forward or backward, then let fall handling
-    /// get up (the get-up bench): once per order.
-    Fall { forward: bool },
+    /// Fall over on purpose, then let fall handling get up (the get-up
+    /// bench): once per order.
+    Fall { direction: FallDirection },
+}
+
+/// Which way an [`Order::Fall`] tips the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FallDirection {
+    /// Onto the face.
+    Forward,
+    /// Onto the back.
+    Backward,
+    /// Onto the left side.
+    Left,
+    /// Onto the right side.
+    Right,
 }
 
 /// One cycle's decision.

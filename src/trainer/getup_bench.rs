@@ -4,7 +4,7 @@
 //!
 //! Each trial fields a fresh player that beams and settles; at PlayOn it
 //! gets [`Order::Fall`], which drives the joints into a fall forward (face
-//! down) or backward (face up) once; the player's own fall handling
+//! down), backward (face up) or onto a side once; the player's own fall handling
 //! (`skills::getup`, wired in `Brain::act`) then gets it up. The monitor's
 //! ground truth measures: lying is the first moment the torso centre is
 //! under [`AgentPose::FALLEN_HEIGHT`] (0.25 m, the incapable rule's height,
@@ -23,7 +23,7 @@ use super::bench::{
 use super::cli::CommonArgs;
 use super::monitor::{AgentPose, Snapshot};
 use crate::protocol::RobotType;
-use crate::strategy::Order;
+use crate::strategy::{FallDirection, Order};
 
 /// Torso centre height over which the robot may count as standing, m (the
 /// stand pose's is 0.33-0.38 m by type; kneeling and squatting are lower).
@@ -40,6 +40,23 @@ pub enum FallSide {
     Front,
     /// Backward, onto the back.
     Back,
+    /// Onto the left side (fall handling rolls onto the face first).
+    Left,
+    /// Onto the right side.
+    Right,
+}
+
+impl FallSide {
+    /// The order that makes the robot fall this way.
+    pub fn order(self) -> Order {
+        let direction = match self {
+            FallSide::Front => FallDirection::Forward,
+            FallSide::Back => FallDirection::Backward,
+            FallSide::Left => FallDirection::Left,
+            FallSide::Right => FallDirection::Right,
+        };
+        Order::Fall { direction }
+    }
 }
 
 #[derive(Debug, Args)]
@@ -273,9 +290,7 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         Ok(d) => d,
         Err(code) => return code,
     };
-    data.order = Some(Order::Fall {
-        forward: a.side == FallSide::Front,
-    });
+    data.order = Some(a.side.order());
     let bench = GetUpBench {
         robot_type: a.robot_type,
         side: a.side,
