@@ -98,6 +98,11 @@ pub struct GetUpParams {
     pub still_below_deg_per_s: f64,
     /// ... for this long before a motion starts, s.
     pub settle_time: f64,
+    /// The same two for lying face up: the body lies flatter and steadier
+    /// on its back, and `getup_back` starts by lying flat anyway, so it may
+    /// start sooner (live: 0.08 s faster, no failure more).
+    pub back_still_below_deg_per_s: f64,
+    pub back_settle_time: f64,
     /// Attempts (rises and rolls) before pausing.
     pub max_attempts: u32,
     /// Pause after `max_attempts` failed attempts before trying again, s.
@@ -255,7 +260,12 @@ impl GetUp {
     ) -> (GetUp, GetUpOutput) {
         let body = input.body;
         let posture = input.posture;
-        let still = body.angular_speed < params.still_below_deg_per_s.to_radians();
+        let (still_below, settle_time) = if posture == Posture::FallenBack {
+            (params.back_still_below_deg_per_s, params.back_settle_time)
+        } else {
+            (params.still_below_deg_per_s, params.settle_time)
+        };
+        let still = body.angular_speed < still_below.to_radians();
         let play = |mut player: KeyframePlayer| {
             let out = player.step(input.dt, body);
             (player, out)
@@ -304,7 +314,8 @@ impl GetUp {
                     return (GetUp::GaveUp { waited: 0.0 }, Some(hold(body)));
                 }
                 let still_for = if still { still_for + input.dt } else { 0.0 };
-                if still_for < params.settle_time || !posture.is_lying() {
+                // still now, and for settle_time (which may be 0)
+                if !still || still_for < settle_time || !posture.is_lying() {
                     return (
                         GetUp::Settling {
                             still_for,
@@ -516,6 +527,27 @@ mod tests {
                 ..
             }
         ));
+    }
+
+    #[test]
+    fn face_up_settles_by_its_own_thresholds() {
+        let mut p = params();
+        p.still_below_deg_per_s = 10.0;
+        p.settle_time = 0.5;
+        p.back_still_below_deg_per_s = 80.0;
+        p.back_settle_time = 0.0;
+        // rocking at 40 deg/s: still enough face up, not face down
+        let rocking = body(40f64.to_radians());
+        let cycles_to_rise = |posture: Posture| {
+            let mut r = Run::new();
+            r.params = p;
+            (1..100).find(|_| {
+                r.step(posture, &rocking);
+                matches!(r.state, GetUp::Rising { .. })
+            })
+        };
+        assert_eq!(cycles_to_rise(Posture::FallenBack), Some(2));
+        assert_eq!(cycles_to_rise(Posture::FallenFront), None);
     }
 
     #[test]
