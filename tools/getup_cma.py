@@ -52,6 +52,23 @@ SPECS = {
         ("rise", "knee_pitch", -46, -90, -20),
         ("rise", "ankle_pitch", 31, 0, 60),
     ],
+    # roll_side.toml (played for --side left; mirrored for the right side)
+    "roll": [
+        ("reach_forward", "duration", 0.3, 0.1, 0.6),
+        ("reach_forward", "right_shoulder_pitch", 0, -120, 120),
+        ("reach_forward", "right_shoulder_roll", -30, -95, 0),
+        ("reach_forward", "left_shoulder_pitch", -90, -120, 120),
+        ("reach_forward", "right_hip_pitch", 60, -25, 100),
+        ("reach_forward", "right_hip_roll", -20, -45, 25),
+        ("reach_forward", "right_knee_pitch", -60, -130, 0),
+        ("reach_forward", "left_hip_pitch", 0, -25, 100),
+        ("reach_forward", "hip_yaw_pitch", 0, -90, 0),
+        ("tip_over", "duration", 0.3, 0.1, 0.6),
+        ("tip_over", "right_shoulder_pitch", -40, -120, 120),
+        ("tip_over", "right_shoulder_roll", -1, -95, 0),
+        ("tip_over", "right_hip_roll", 0, -45, 25),
+        ("flatten", "duration", 0.3, 0.1, 0.6),
+    ],
     "back": [
         ("flat", "duration", 0.2, 0.04, 0.4),
         ("wait", "duration", 0.24, 0.02, 0.4),
@@ -152,7 +169,7 @@ def start_values(base, space, override_type):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--side", required=True, choices=["front", "back"])
+    ap.add_argument("--side", required=True, choices=["front", "back", "left"])
     ap.add_argument("--spec", default=None)
     ap.add_argument("--types", default="0,1,2,3,4")
     ap.add_argument("--evals", type=int, default=200)
@@ -166,8 +183,8 @@ def main():
                     help="search [[frame.override]]s for this type only (implies --types T)")
     ap.add_argument("--trials", type=int, default=1)
     a = ap.parse_args()
-    space = SPECS[a.spec or a.side]
-    name = f"getup_{a.side}.toml"
+    space = SPECS[a.spec or ("roll" if a.side == "left" else a.side)]
+    name = "roll_side.toml" if a.side == "left" else f"getup_{a.side}.toml"
     os.makedirs(a.work, exist_ok=True)
     for d in ("params", "formations", "motions"):
         if not os.path.exists(os.path.join(a.work, d)):
