@@ -47,17 +47,25 @@ pub struct WalkCommand {
 }
 
 impl WalkCommand {
-    /// The command within the parameters' speed limits (an elliptic limit,
-    /// so that combined motions do not exceed what each axis allows).
+    /// The command within the parameters' speed limits: each axis clipped
+    /// to its own limit first, then an elliptic limit, so that combined
+    /// motions do not exceed what each axis allows. Clipping first keeps
+    /// an oversized axis (a "full speed" request of 10 m/s) from crushing
+    /// the others: scaling alone shrank a heading correction riding on it
+    /// twentyfold, and the robot turned 180 degrees in a sideways walk
+    /// (live, 2026-12-13).
     pub fn clamped(&self, p: &WalkParameters) -> WalkCommand {
         let f = |v: f64| if v.is_finite() { v } else { 0.0 };
-        let (fw, l, t) = (f(self.forward), f(self.left), f(self.turn));
-        let max_x = if fw >= 0.0 {
+        let max_x = if f(self.forward) >= 0.0 {
             p.max_forward
         } else {
             p.max_backward
         };
         let max_t = p.max_turn_deg.to_radians();
+        let clip = |v: f64, m: f64| v.clamp(-m.max(0.0), m.max(0.0));
+        let fw = clip(f(self.forward), max_x);
+        let l = clip(f(self.left), p.max_sideways);
+        let t = clip(f(self.turn), max_t);
         let nx = if max_x > 0.0 { fw / max_x } else { 0.0 };
         let ny = if p.max_sideways > 0.0 {
             l / p.max_sideways
@@ -145,6 +153,31 @@ mod tests {
         assert!((target.translation.x - 0.3 * p.step_duration).abs() < 1e-12);
         assert!((target.translation.y - p.foot_separation).abs() < 1e-12);
         assert_eq!(fw, target.translation.x);
+    }
+
+    #[test]
+    fn an_oversized_axis_does_not_crush_the_others() {
+        let p = params();
+        let cmd = WalkCommand {
+            forward: 0.0,
+            left: 10.0,
+            turn: 0.1,
+        };
+        let c = cmd.clamped(&p);
+        assert!(
+            (c.left - p.max_sideways).abs() < 0.01 * p.max_sideways,
+            "{c:?}"
+        );
+        assert!(c.turn > 0.09, "the heading correction survives: {c:?}");
+        // within the limits, a combined command is scaled onto the ellipse
+        let both = WalkCommand {
+            forward: p.max_forward,
+            left: p.max_sideways,
+            turn: 0.0,
+        }
+        .clamped(&p);
+        let n = (both.forward / p.max_forward).hypot(both.left / p.max_sideways);
+        assert!((n - 1.0).abs() < 1e-9, "{both:?}");
     }
 
     #[test]
