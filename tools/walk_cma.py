@@ -1,18 +1,21 @@
 #!/usr/bin/env python3
-"""CMA-ES over `nao3d trial walk --json`: tunes fields of params/walk.toml's
+"""CMA-ES over `nao3d bench walk --json`: tunes fields of params/walk.toml's
 [default] block (issue 6).
 
 Each sample is a copy of the start file with the chosen fields replaced (the
-[type.N] blocks are kept), scored by `nao3d trial walk --definition FILE
---type T --seconds S --trials N --json` for every --type given: the fitness
-of a sample is the smallest of the types' mean fitnesses (metres along the
-direction in S seconds, less the fall penalty), so a sample that falls on
-any type scores low. CMA-ES minimises minus that. The search runs in
-normalised coordinates: field f moves by its scale per unit of CMA's step.
+[type.N] blocks are kept), put as params/walk.toml into a data folder beside
+it (the other data files linked from --data) and scored by `nao3d bench walk
+--direction D --type T --seconds S --distance 1000 --trials N --data DIR
+--json` for every --case D:T:TARGET given: a case's fitness is the distance
+along D (degrees turned for turn) in S seconds, less --lateral-weight times
+the drift, over TARGET, less 1 for a fall; a sample scores the smallest of
+its cases, so one that falls anywhere scores low. CMA-ES minimises minus
+that. The search runs in normalised coordinates: field f moves by its scale
+per unit of CMA's step.
 
   tools/walk_cma.py --start params/walk.toml --out /tmp/walk-cma \\
-      --field step_duration:0.02 --field max_forward:0.1 --type 0 \\
-      --seconds 12 --generations 30
+      --field step_duration:0.02 --field max_forward:0.1 \\
+      --case forward:0:10 --case sideways:0:5 --seconds 12 --generations 30
 
 Writes, in --out: gen<G>-<k>.toml for every sample, log.jsonl (one line a
 sample) and best.toml (the best so far). Only calls nao3d commands.
@@ -48,34 +51,66 @@ def write_sample(text, fields, values, path):
         f.write(head + '\n[default]' + block + sep + tail)
 
 
-def evaluate(args, path, robot_type):
-    """Mean fitness and falls of one sample on one type."""
-    cmd = [args.nao3d, 'trial', 'walk', '--definition', path, '--type', str(robot_type), '--seconds',
-           str(args.seconds), '--trials', str(args.trials), '--data', args.data, '--json'] + args.trial_arg
+def data_dir(args, path):
+    """A data folder for `nao3d bench walk --data`: the project's data
+    files, with the sample as params/walk.toml."""
+    d = path + '.data'
+    os.makedirs(os.path.join(d, 'params'), exist_ok=True)
+    for name in os.listdir(args.data):
+        if name in ('formations', 'motions', 'setplays') and not os.path.exists(os.path.join(d, name)):
+            os.symlink(os.path.abspath(os.path.join(args.data, name)), os.path.join(d, name))
+    for name in os.listdir(os.path.join(args.data, 'params')):
+        target = os.path.join(d, 'params', name)
+        if name != 'walk.toml' and not os.path.exists(target):
+            os.symlink(os.path.abspath(os.path.join(args.data, 'params', name)), target)
+    with open(path) as src, open(os.path.join(d, 'params', 'walk.toml'), 'w') as dst:
+        dst.write(src.read())
+    return d
+
+
+def evaluate(args, path, case):
+    """Fitness of one sample on one case DIRECTION:TYPE:TARGET: the
+    distance along the direction (degrees turned for turn) in --seconds,
+    less --lateral-weight times the drift, over TARGET; a fall costs 1."""
+    direction, robot_type, target = case.split(':')[:3]
+    speed = case.split(':')[3] if case.count(':') >= 3 else ('1000' if direction == 'turn' else '10')
+    cmd = [args.nao3d, 'bench', 'walk', '--direction', direction, '--type', robot_type, '--speed', speed, '--seconds',
+           str(args.seconds), '--distance', '1000', '--trials', str(args.trials), '--data',
+           data_dir(args, path), '--json'] + args.trial_arg
     out = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     if out.returncode != 0:
-        return -100.0, args.trials
-    doc = json.loads(out.stdout)
-    rows = [r['values'] for r in doc['rows']]
+        return -10.0, args.trials
+    rows = [r['values'] for r in json.loads(out.stdout)['rows']]
     if not rows:
-        return -100.0, args.trials
-    # values: fitness, fell, speed, along, lateral, turn, time, wall
-    fit = sum(r[0] for r in rows) / len(rows)
-    lateral = sum(abs(r[4]) for r in rows) / len(rows)
-    return fit - args.lateral_weight * lateral, sum(r[1] > 0.5 for r in rows)
+        return -10.0, args.trials
+    fits = []
+    # values: fell, speed, along_m, lateral_m, turn_deg_s, time_s, wall_s
+    for fell, _, along, lateral, turn, time, _ in rows:
+        if direction == 'turn':
+            along, lateral = turn * time, lateral * 100.0
+        fits.append((along - args.lateral_weight * abs(lateral)) / float(target) - (1.0 if fell > 0.5 else 0.0))
+    return sum(fits) / len(fits), sum(r[0] > 0.5 for r in rows)
 
 
 def score(args, path):
-    results = [evaluate(args, path, t) for t in args.type]
-    return min(f for f, _ in results), sum(n for _, n in results), results
+    """The smallest case fitness, or with --cap the mean of the case
+    fitnesses capped there (a case past its target no longer pays)."""
+    results = [evaluate(args, path, c) for c in args.case]
+    if args.cap is None:
+        fit = min(f for f, _ in results)
+    else:
+        fit = sum(min(f, args.cap) for f, _ in results) / len(results)
+    return fit, sum(n for _, n in results), results
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--start', required=True, help='walk parameter file to start from')
     ap.add_argument('--field', action='append', required=True, help='NAME:SCALE (repeat)')
-    ap.add_argument('--type', action='append', type=int, help='robot type to score on (repeat; default 0)')
+    ap.add_argument('--case', action='append', help='DIRECTION:TYPE:TARGET[:SPEED] to score on (repeat; default '
+                    'forward:0:10); a sample scores the smallest of its cases')
     ap.add_argument('--seconds', type=float, default=10.0)
+    ap.add_argument('--cap', type=float, default=None, help='score the mean of the case fitnesses capped here')
     ap.add_argument('--trials', type=int, default=1)
     ap.add_argument('--parallel', type=int, default=1, help='samples scored at once (one server each)')
     ap.add_argument('--lateral-weight', type=float, default=0.0, help='metres of fitness per metre of drift')
@@ -87,9 +122,9 @@ def main():
     ap.add_argument('--data', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
     ap.add_argument('--nao3d', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'target',
                                                     'release', 'nao3d'))
-    ap.add_argument('--trial-arg', action='append', default=[], help='extra argument for nao3d trial walk')
+    ap.add_argument('--trial-arg', action='append', default=[], help='extra argument for nao3d bench walk')
     args = ap.parse_args()
-    args.type = args.type or [0]
+    args.case = args.case or ['forward:0:10']
     import cma
     fields = [f.split(':')[0] for f in args.field]
     scales = [float(f.split(':')[1]) for f in args.field]
@@ -116,7 +151,7 @@ def main():
         scores = list(pool.map(lambda p: score(args, p), paths))
         for k, ((fit, falls, per_type), v, path) in enumerate(zip(scores, values, paths)):
             log.write(json.dumps({'generation': gen, 'sample': k, 'fitness': fit, 'falls': falls,
-                                  'per_type': per_type, 'values': dict(zip(fields, v)), 'file': path}) + '\n')
+                                  'per_case': per_type, 'values': dict(zip(fields, v)), 'file': path}) + '\n')
             if best is None or fit > best[0]:
                 best = (fit, path)
                 write_sample(text, fields, v, os.path.join(args.out, 'best.toml'))

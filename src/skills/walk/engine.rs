@@ -235,6 +235,21 @@ impl WalkEngine {
         ))
     }
 
+    /// The forward speed of the steps now, m/s: the last landed step's
+    /// forward length blended into the one under way by its phase, over
+    /// the step duration (continuous, so the lean changes smoothly).
+    pub fn step_speed(&self) -> f64 {
+        let duration = self.step_cycles as f64 * self.preview.dt();
+        let length = match self.current {
+            Some(a) if a.step.swing().is_some() => {
+                let u = self.swing_phase(a.k);
+                self.last_forward + u * (a.step.forward - self.last_forward)
+            }
+            _ => self.last_forward,
+        };
+        length / duration
+    }
+
     fn single_support_cycles(&self) -> usize {
         self.step_cycles - self.double_support_cycles
     }
@@ -534,8 +549,11 @@ impl WalkEngine {
             None => (0.0, 0.0),
         };
 
-        // torso over the CoM, heading between the feet
+        // torso over the CoM, heading between the feet, leaning with the
+        // forward speed of the steps
         let yaw = mean_yaw(&left2, &right2);
+        let pitch_deg =
+            self.params.torso_pitch_deg + self.params.torso_pitch_deg_per_mps * self.step_speed();
         let torso_ground = Isometry2::new(self.com(), yaw)
             * Isometry2::translation(self.params.torso_offset_x, 0.0);
         let torso = Isometry3::from_parts(
@@ -544,7 +562,7 @@ impl WalkEngine {
                 torso_ground.translation.y,
                 self.params.torso_height,
             ),
-            UnitQuaternion::from_euler_angles(0.0, self.params.torso_pitch_deg.to_radians(), yaw),
+            UnitQuaternion::from_euler_angles(0.0, pitch_deg.to_radians(), yaw),
         );
         let foot3 = |p: &Isometry2<f64>, lift: f64| {
             Isometry3::from_parts(
@@ -792,6 +810,46 @@ mod tests {
             "CoM {:?} vs middle {mid:?}",
             e.com()
         );
+    }
+
+    /// The torso's pitch in the walk frame, from the feet in the torso
+    /// frame: a flat foot's x axis seen from the torso tips by the pitch.
+    fn torso_pitch(out: &WalkOutput) -> f64 {
+        let x = out.left_foot_in_torso.rotation * Vector3::x();
+        x.z.atan2(x.x.hypot(x.y))
+    }
+
+    #[test]
+    fn torso_leans_with_the_forward_speed_only() {
+        let mut p = engine().parameters().clone();
+        p.torso_pitch_deg = 2.0;
+        p.torso_pitch_deg_per_mps = 10.0;
+        let lean = |cmd: WalkCommand| {
+            let mut e = WalkEngine::new(p.clone(), DT);
+            let mut last = p.torso_pitch_deg;
+            let mut worst_jump = 0.0f64;
+            for _ in 0..300 {
+                let pitch = torso_pitch(&e.step(WalkRequest::Walk(cmd))).to_degrees();
+                worst_jump = worst_jump.max((pitch - last).abs());
+                last = pitch;
+            }
+            (last, worst_jump, e.step_speed())
+        };
+        let (stand, _, _) = lean(WalkCommand {
+            left: 0.2,
+            ..Default::default()
+        });
+        assert!((stand - 2.0).abs() < 1e-6, "sideways: {stand} deg");
+        let (fast, jump, speed) = lean(WalkCommand {
+            forward: 0.4,
+            ..Default::default()
+        });
+        assert!((speed - 0.4).abs() < 0.03, "step speed {speed}");
+        assert!(
+            (fast - (2.0 + 10.0 * speed)).abs() < 1e-6,
+            "forward: {fast} deg"
+        );
+        assert!(jump < 1.0, "the lean changes smoothly: {jump} deg a cycle");
     }
 
     #[test]

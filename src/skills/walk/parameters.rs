@@ -27,6 +27,11 @@ pub struct WalkParameters {
     pub torso_offset_x: f64,
     /// Forward lean of the torso, degrees.
     pub torso_pitch_deg: f64,
+    /// Extra forward lean per m/s of forward walking speed, deg/(m/s)
+    /// (the lean a fast forward walk wants tipped a sideways walk backward:
+    /// 1-3 m of backward drift over 5 m live, 2026-12-13). Absent: 0.
+    #[serde(default)]
+    pub torso_pitch_deg_per_mps: f64,
     /// Lateral distance between the two soles' centres when standing.
     pub foot_separation: f64,
     /// Swing foot's highest point over the ground.
@@ -162,6 +167,7 @@ impl WalkParameters {
         let all = [
             self.torso_offset_x,
             self.torso_pitch_deg,
+            self.torso_pitch_deg_per_mps,
             self.foot_lift,
             self.zmp_offset_x,
             self.zmp_offset_y,
