@@ -50,6 +50,8 @@ struct PlannedStep {
     /// ZMP reference at the start and the end of a weight shift.
     zmp_from: Vector2<f64>,
     zmp_to: Vector2<f64>,
+    /// Cycles the step lasts.
+    cycles: usize,
 }
 
 impl PlannedStep {
@@ -133,6 +135,9 @@ pub struct WalkEngine {
     current: Option<ActiveStep>,
     plan: VecDeque<PlannedStep>,
     step_cycles: usize,
+    /// Cycles of the weight shifts before the first and after the last
+    /// step.
+    shift_cycles: usize,
     double_support_cycles: usize,
     last_torso: Isometry2<f64>,
     last_forward: f64,
@@ -175,6 +180,7 @@ impl WalkEngine {
         let double_support_cycles = ((step_cycles as f64 * params.double_support_ratio).round()
             as usize)
             .min(step_cycles - 2);
+        let shift_cycles = ((params.shift_duration / dt).round() as usize).max(step_cycles);
         let half = params.foot_separation / 2.0;
         WalkEngine {
             preview,
@@ -186,6 +192,7 @@ impl WalkEngine {
             current: None,
             plan: VecDeque::with_capacity(16),
             step_cycles,
+            shift_cycles,
             double_support_cycles,
             last_torso: Isometry2::identity(),
             last_forward: 0.0,
@@ -317,6 +324,7 @@ impl WalkEngine {
             forward,
             zmp_from: *last_zmp,
             zmp_to,
+            cycles: self.step_cycles,
         });
         match swing {
             Foot::Left => *left = target,
@@ -373,6 +381,7 @@ impl WalkEngine {
                             forward: 0.0,
                             zmp_from: last_zmp,
                             zmp_to: to,
+                            cycles: self.shift_cycles,
                         });
                         f
                     }
@@ -412,6 +421,7 @@ impl WalkEngine {
                         forward: 0.0,
                         zmp_from: last_zmp,
                         zmp_to: Self::midpoint(&left, &right),
+                        cycles: self.shift_cycles,
                     });
                 }
             }
@@ -431,7 +441,7 @@ impl WalkEngine {
         let mut last = None;
         for (step, k0) in steps {
             last = Some(step.kind);
-            let left_in_step = self.step_cycles - k0;
+            let left_in_step = step.cycles.saturating_sub(k0);
             if remaining < left_in_step {
                 let k = k0 + remaining;
                 return match step.kind {
@@ -449,7 +459,7 @@ impl WalkEngine {
                         }
                     }
                     _ => {
-                        let u = smooth((k + 1) as f64 / self.step_cycles as f64);
+                        let u = smooth((k + 1) as f64 / step.cycles as f64);
                         step.zmp_from.lerp(&step.zmp_to, u)
                     }
                 };
@@ -521,7 +531,7 @@ impl WalkEngine {
                 }
                 swing_pose = Some((f, lerp_pose(&a.liftoff, &a.step.target, smooth(phase))));
             }
-            if a.k >= self.step_cycles {
+            if a.k >= a.step.cycles {
                 if let Some(f) = a.step.swing() {
                     self.set_foot(f, a.step.target);
                     self.last_forward = a.step.forward;
@@ -810,6 +820,35 @@ mod tests {
             "CoM {:?} vs middle {mid:?}",
             e.com()
         );
+    }
+
+    #[test]
+    fn a_longer_first_weight_shift_keeps_the_zmp_nearer_its_reference() {
+        // fast steps from standing: the shift onto the first support foot
+        // has no preview, so its length sets how far the ZMP overshoots
+        let worst = |shift: f64| {
+            let mut p = engine().parameters().clone();
+            p.step_duration = 0.14;
+            p.shift_duration = shift;
+            let mut e = WalkEngine::new(p, DT);
+            let cmd = WalkCommand {
+                forward: 0.3,
+                ..Default::default()
+            };
+            let mut worst = 0.0f64;
+            let mut supported = true;
+            for _ in 0..100 {
+                let r = e.reference(0);
+                let out = e.step(WalkRequest::Walk(cmd));
+                worst = worst.max((e.zmp() - r).norm());
+                supported &= zmp_supported(&e, &out, 0.0);
+            }
+            (worst, supported)
+        };
+        let (short, _) = worst(0.0);
+        let (long, supported) = worst(0.4);
+        assert!(long < 0.7 * short, "overshoot {long} m vs {short} m");
+        assert!(supported, "the ZMP stays in the support polygon");
     }
 
     /// The torso's pitch in the walk frame, from the feet in the torso

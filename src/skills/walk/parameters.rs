@@ -17,6 +17,14 @@ use crate::agent::config::{parse_toml, ConfigError};
 pub struct WalkParameters {
     /// Duration of one step (single plus double support).
     pub step_duration: f64,
+    /// Duration of the weight shift onto the first support foot before the
+    /// first step from standing, and back to the middle after the last,
+    /// at least `step_duration` (absent or shorter: `step_duration`). A
+    /// shift as short as a fast step must throw the CoM sideways from a
+    /// standstill with no preview of it, and the ZMP swings out of the
+    /// foot to do it.
+    #[serde(default)]
+    pub shift_duration: f64,
     /// Fraction of a step with both feet on the ground, at its end.
     pub double_support_ratio: f64,
     /// Height of the pendulum (the CoM over the ground) for the dynamics.
@@ -161,6 +169,12 @@ impl WalkParameters {
                 self.double_support_ratio
             ));
         }
+        if !(self.shift_duration <= 2.0) {
+            return Err(format!(
+                "shift_duration = {}: at most 2 s",
+                self.shift_duration
+            ));
+        }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
         }
@@ -168,6 +182,7 @@ impl WalkParameters {
             self.torso_offset_x,
             self.torso_pitch_deg,
             self.torso_pitch_deg_per_mps,
+            self.shift_duration,
             self.foot_lift,
             self.zmp_offset_x,
             self.zmp_offset_y,
