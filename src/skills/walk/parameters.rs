@@ -169,7 +169,7 @@ impl WalkParameters {
                 self.double_support_ratio
             ));
         }
-        if !(self.shift_duration <= 2.0) {
+        if self.shift_duration > 2.0 {
             return Err(format!(
                 "shift_duration = {}: at most 2 s",
                 self.shift_duration
