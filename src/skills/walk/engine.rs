@@ -151,6 +151,29 @@ fn smooth(phase: f64) -> f64 {
     0.5 - 0.5 * (std::f64::consts::PI * p).cos()
 }
 
+/// The swing foot's 0..1 progress at `phase` of the single support. With
+/// `ramp` in (0, 0.5] a trapezoidal speed profile: it speeds up over the
+/// first `ramp` of the swing, runs at a constant speed, and slows down over
+/// the last `ramp`, so its top speed is `1 / (1 - ramp)` times the mean
+/// against the cosine's pi/2 times: fast steps hit the joints' speed limit
+/// (6.14 rad/s) later. Otherwise the cosine profile ([`smooth`]).
+fn swing_progress(phase: f64, ramp: f64) -> f64 {
+    let p = phase.clamp(0.0, 1.0);
+    if ramp.is_nan() || ramp <= 0.0 {
+        return smooth(p);
+    }
+    let r = ramp.min(0.5);
+    let v = 1.0 / (1.0 - r);
+    if p < r {
+        0.5 * v * p * p / r
+    } else if p > 1.0 - r {
+        let q = 1.0 - p;
+        1.0 - 0.5 * v * q * q / r
+    } else {
+        0.5 * v * r + v * (p - r)
+    }
+}
+
 /// Interpolates two ground poses.
 fn lerp_pose(a: &Isometry2<f64>, b: &Isometry2<f64>, s: f64) -> Isometry2<f64> {
     let t = a.translation.vector.lerp(&b.translation.vector, s);
@@ -262,7 +285,10 @@ impl WalkEngine {
     }
 
     fn swing_phase(&self, k: usize) -> f64 {
-        smooth(k as f64 / self.single_support_cycles() as f64)
+        swing_progress(
+            k as f64 / self.single_support_cycles() as f64,
+            self.params.swing_ramp,
+        )
     }
 
     fn foot(&self, f: Foot) -> Isometry2<f64> {
@@ -529,7 +555,8 @@ impl WalkEngine {
                     swing_lift =
                         self.params.foot_lift * (std::f64::consts::PI * phase.min(1.0)).sin();
                 }
-                swing_pose = Some((f, lerp_pose(&a.liftoff, &a.step.target, smooth(phase))));
+                let u = swing_progress(phase, self.params.swing_ramp);
+                swing_pose = Some((f, lerp_pose(&a.liftoff, &a.step.target, u)));
             }
             if a.k >= a.step.cycles {
                 if let Some(f) = a.step.swing() {
@@ -651,6 +678,31 @@ mod tests {
                 (z - closest).norm() <= HALF_LENGTH + margin
             }
         }
+    }
+
+    #[test]
+    fn trapezoidal_swing_is_continuous_and_slower_at_its_peak() {
+        for ramp in [0.1, 0.25, 0.5] {
+            let n = 1000;
+            let mut peak = 0.0f64;
+            let mut last = swing_progress(0.0, ramp);
+            assert!(last.abs() < 1e-12);
+            for k in 1..=n {
+                let u = swing_progress(k as f64 / n as f64, ramp);
+                let speed = (u - last) * n as f64;
+                assert!(speed >= -1e-9, "monotonic");
+                peak = peak.max(speed);
+                last = u;
+            }
+            assert!((last - 1.0).abs() < 1e-12, "ends at the target");
+            assert!(
+                (peak - 1.0 / (1.0 - ramp)).abs() < 0.01,
+                "ramp {ramp}: {peak}"
+            );
+        }
+        // the cosine's top speed, for comparison
+        let cosine = (swing_progress(0.501, 0.0) - swing_progress(0.499, 0.0)) / 0.002;
+        assert!((cosine - std::f64::consts::FRAC_PI_2).abs() < 1e-3);
     }
 
     #[test]

@@ -42,6 +42,11 @@ pub struct WalkParameters {
     pub torso_pitch_deg_per_mps: f64,
     /// Lateral distance between the two soles' centres when standing.
     pub foot_separation: f64,
+    /// Swing foot's speed profile: the fraction of the swing spent speeding
+    /// up (and as much slowing down) of a trapezoidal profile, in (0, 0.5];
+    /// absent or 0: the cosine profile.
+    #[serde(default)]
+    pub swing_ramp: f64,
     /// Swing foot's highest point over the ground.
     pub foot_lift: f64,
     /// ZMP reference ahead of the sole centre.
@@ -169,6 +174,12 @@ impl WalkParameters {
                 self.double_support_ratio
             ));
         }
+        if !(0.0..=0.5).contains(&self.swing_ramp) {
+            return Err(format!(
+                "swing_ramp = {}: must be in [0, 0.5]",
+                self.swing_ramp
+            ));
+        }
         if self.shift_duration > 2.0 {
             return Err(format!(
                 "shift_duration = {}: at most 2 s",
@@ -183,6 +194,7 @@ impl WalkParameters {
             self.torso_pitch_deg,
             self.torso_pitch_deg_per_mps,
             self.shift_duration,
+            self.swing_ramp,
             self.foot_lift,
             self.zmp_offset_x,
             self.zmp_offset_y,
