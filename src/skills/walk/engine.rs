@@ -899,8 +899,18 @@ mod tests {
     }
 
     #[test]
+    fn stops_with_feet_together_and_com_between_them_with_the_forward_trim() {
+        let mut p = test_parameters();
+        p.forward_trim = 0.085;
+        stops_with_feet_together(WalkEngine::new(p, DT));
+    }
+
+    #[test]
     fn stops_with_feet_together_and_com_between_them() {
-        let mut e = engine();
+        stops_with_feet_together(engine());
+    }
+
+    fn stops_with_feet_together(mut e: WalkEngine) {
         let cmd = WalkCommand {
             forward: 0.3,
             left: 0.0,

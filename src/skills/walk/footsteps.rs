@@ -87,6 +87,24 @@ impl WalkCommand {
     }
 }
 
+/// The forward speed the steps are planned for: the clamped command plus
+/// `forward_trim`, which fades out linearly toward the forward and backward
+/// limits (so full speed stays full speed). The trim cancels the walk's own
+/// drift: with the tuned set a zero forward command drifted backward at
+/// 0.066 m/s and 0.1 m/s made 0.011 m/s (live, 2026-12-13), so the last
+/// centimetres of a walk to a pose never came and sideways walks drifted.
+pub fn trimmed_forward(p: &WalkParameters, forward: f64) -> f64 {
+    let limit = if forward >= 0.0 {
+        p.max_forward
+    } else {
+        p.max_backward
+    };
+    if limit <= 0.0 {
+        return forward;
+    }
+    forward + p.forward_trim * (1.0 - (forward / limit).abs()).clamp(0.0, 1.0)
+}
+
 /// Where the swinging foot lands relative to the supporting foot's sole
 /// frame, for a step of duration `T` and a command. `previous_forward` is
 /// the last step's forward length, for the acceleration limit.
@@ -98,7 +116,13 @@ pub fn step_target(
 ) -> (Isometry2<f64>, f64) {
     let t = p.step_duration;
     let c = command.clamped(p);
-    let forward = (c.forward * t).clamp(
+    // no trim when closing up to stop: the stop must end with still feet
+    let planned = if c.is_zero() {
+        0.0
+    } else {
+        trimmed_forward(p, c.forward)
+    };
+    let forward = (planned * t).clamp(
         previous_forward - p.max_step_change,
         previous_forward + p.max_step_change,
     );
@@ -144,7 +168,8 @@ mod tests {
 
     #[test]
     fn forward_steps_advance_by_speed_times_duration() {
-        let p = params();
+        let mut p = params();
+        p.forward_trim = 0.0;
         let cmd = WalkCommand {
             forward: 0.3,
             ..Default::default()
@@ -178,6 +203,31 @@ mod tests {
         .clamped(&p);
         let n = (both.forward / p.max_forward).hypot(both.left / p.max_sideways);
         assert!((n - 1.0).abs() < 1e-9, "{both:?}");
+    }
+
+    #[test]
+    fn the_forward_trim_fades_out_at_the_limits() {
+        let mut p = params();
+        p.forward_trim = 0.08;
+        assert!((trimmed_forward(&p, 0.0) - 0.08).abs() < 1e-12);
+        assert!((trimmed_forward(&p, p.max_forward) - p.max_forward).abs() < 1e-12);
+        assert!((trimmed_forward(&p, -p.max_backward) + p.max_backward).abs() < 1e-12);
+        let half = trimmed_forward(&p, p.max_forward / 2.0);
+        assert!(
+            (half - (p.max_forward / 2.0 + 0.04)).abs() < 1e-12,
+            "{half}"
+        );
+        // a sideways step gets the trim too: it cancels the drift
+        let cmd = WalkCommand {
+            left: 0.2,
+            ..Default::default()
+        };
+        let (target, fw) = step_target(&p, Foot::Left, &cmd, 0.08 * p.step_duration);
+        assert!((fw - 0.08 * p.step_duration).abs() < 1e-12);
+        assert!((target.translation.x - fw).abs() < 1e-12);
+        // and a stop none
+        let (_, fw) = step_target(&p, Foot::Left, &WalkCommand::default(), 0.0);
+        assert_eq!(fw, 0.0);
     }
 
     #[test]

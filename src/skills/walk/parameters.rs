@@ -61,6 +61,11 @@ pub struct WalkParameters {
     pub max_sideways: f64,
     /// Largest turning speed, degrees/s.
     pub max_turn_deg: f64,
+    /// Added to the forward command, m/s, fading out linearly to nothing
+    /// at the forward and backward limits: cancels the walk's own drift
+    /// (see footsteps::trimmed_forward). Absent: 0.
+    #[serde(default)]
+    pub forward_trim: f64,
     /// Largest change of the forward step length between two steps, m.
     pub max_step_change: f64,
     /// Shoulder pitch swing per metre of the opposite foot's advance, deg/m.
@@ -195,6 +200,7 @@ impl WalkParameters {
             self.torso_pitch_deg_per_mps,
             self.shift_duration,
             self.swing_ramp,
+            self.forward_trim,
             self.foot_lift,
             self.zmp_offset_x,
             self.zmp_offset_y,
