@@ -47,17 +47,25 @@ pub struct WalkCommand {
 }
 
 impl WalkCommand {
-    /// The command within the parameters' speed limits (an elliptic limit,
-    /// so that combined motions do not exceed what each axis allows).
+    /// The command within the parameters' speed limits: each axis clipped
+    /// to its own limit first, then an elliptic limit, so that combined
+    /// motions do not exceed what each axis allows. Clipping first keeps
+    /// an oversized axis (a "full speed" request of 10 m/s) from crushing
+    /// the others: scaling alone shrank a heading correction riding on it
+    /// twentyfold, and the robot turned 180 degrees in a sideways walk
+    /// (live, 2026-12-13).
     pub fn clamped(&self, p: &WalkParameters) -> WalkCommand {
         let f = |v: f64| if v.is_finite() { v } else { 0.0 };
-        let (fw, l, t) = (f(self.forward), f(self.left), f(self.turn));
-        let max_x = if fw >= 0.0 {
+        let max_x = if f(self.forward) >= 0.0 {
             p.max_forward
         } else {
             p.max_backward
         };
         let max_t = p.max_turn_deg.to_radians();
+        let clip = |v: f64, m: f64| v.clamp(-m.max(0.0), m.max(0.0));
+        let fw = clip(f(self.forward), max_x);
+        let l = clip(f(self.left), p.max_sideways);
+        let t = clip(f(self.turn), max_t);
         let nx = if max_x > 0.0 { fw / max_x } else { 0.0 };
         let ny = if p.max_sideways > 0.0 {
             l / p.max_sideways
@@ -79,6 +87,24 @@ impl WalkCommand {
     }
 }
 
+/// The forward speed the steps are planned for: the clamped command plus
+/// `forward_trim`, which fades out linearly toward the forward and backward
+/// limits (so full speed stays full speed). The trim cancels the walk's own
+/// drift: with the tuned set a zero forward command drifted backward at
+/// 0.066 m/s and 0.1 m/s made 0.011 m/s (live, 2026-12-13), so the last
+/// centimetres of a walk to a pose never came and sideways walks drifted.
+pub fn trimmed_forward(p: &WalkParameters, forward: f64) -> f64 {
+    let limit = if forward >= 0.0 {
+        p.max_forward
+    } else {
+        p.max_backward
+    };
+    if limit <= 0.0 {
+        return forward;
+    }
+    forward + p.forward_trim * (1.0 - (forward / limit).abs()).clamp(0.0, 1.0)
+}
+
 /// Where the swinging foot lands relative to the supporting foot's sole
 /// frame, for a step of duration `T` and a command. `previous_forward` is
 /// the last step's forward length, for the acceleration limit.
@@ -90,7 +116,13 @@ pub fn step_target(
 ) -> (Isometry2<f64>, f64) {
     let t = p.step_duration;
     let c = command.clamped(p);
-    let forward = (c.forward * t).clamp(
+    // no trim when closing up to stop: the stop must end with still feet
+    let planned = if c.is_zero() {
+        0.0
+    } else {
+        trimmed_forward(p, c.forward)
+    };
+    let forward = (planned * t).clamp(
         previous_forward - p.max_step_change,
         previous_forward + p.max_step_change,
     );
@@ -136,7 +168,8 @@ mod tests {
 
     #[test]
     fn forward_steps_advance_by_speed_times_duration() {
-        let p = params();
+        let mut p = params();
+        p.forward_trim = 0.0;
         let cmd = WalkCommand {
             forward: 0.3,
             ..Default::default()
@@ -145,6 +178,56 @@ mod tests {
         assert!((target.translation.x - 0.3 * p.step_duration).abs() < 1e-12);
         assert!((target.translation.y - p.foot_separation).abs() < 1e-12);
         assert_eq!(fw, target.translation.x);
+    }
+
+    #[test]
+    fn an_oversized_axis_does_not_crush_the_others() {
+        let p = params();
+        let cmd = WalkCommand {
+            forward: 0.0,
+            left: 10.0,
+            turn: 0.1,
+        };
+        let c = cmd.clamped(&p);
+        assert!(
+            (c.left - p.max_sideways).abs() < 0.01 * p.max_sideways,
+            "{c:?}"
+        );
+        assert!(c.turn > 0.09, "the heading correction survives: {c:?}");
+        // within the limits, a combined command is scaled onto the ellipse
+        let both = WalkCommand {
+            forward: p.max_forward,
+            left: p.max_sideways,
+            turn: 0.0,
+        }
+        .clamped(&p);
+        let n = (both.forward / p.max_forward).hypot(both.left / p.max_sideways);
+        assert!((n - 1.0).abs() < 1e-9, "{both:?}");
+    }
+
+    #[test]
+    fn the_forward_trim_fades_out_at_the_limits() {
+        let mut p = params();
+        p.forward_trim = 0.08;
+        assert!((trimmed_forward(&p, 0.0) - 0.08).abs() < 1e-12);
+        assert!((trimmed_forward(&p, p.max_forward) - p.max_forward).abs() < 1e-12);
+        assert!((trimmed_forward(&p, -p.max_backward) + p.max_backward).abs() < 1e-12);
+        let half = trimmed_forward(&p, p.max_forward / 2.0);
+        assert!(
+            (half - (p.max_forward / 2.0 + 0.04)).abs() < 1e-12,
+            "{half}"
+        );
+        // a sideways step gets the trim too: it cancels the drift
+        let cmd = WalkCommand {
+            left: 0.2,
+            ..Default::default()
+        };
+        let (target, fw) = step_target(&p, Foot::Left, &cmd, 0.08 * p.step_duration);
+        assert!((fw - 0.08 * p.step_duration).abs() < 1e-12);
+        assert!((target.translation.x - fw).abs() < 1e-12);
+        // and a stop none
+        let (_, fw) = step_target(&p, Foot::Left, &WalkCommand::default(), 0.0);
+        assert_eq!(fw, 0.0);
     }
 
     #[test]

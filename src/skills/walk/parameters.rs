@@ -17,6 +17,14 @@ use crate::agent::config::{parse_toml, ConfigError};
 pub struct WalkParameters {
     /// Duration of one step (single plus double support).
     pub step_duration: f64,
+    /// Duration of the weight shift onto the first support foot before the
+    /// first step from standing, and back to the middle after the last,
+    /// at least `step_duration` (absent or shorter: `step_duration`). A
+    /// shift as short as a fast step must throw the CoM sideways from a
+    /// standstill with no preview of it, and the ZMP swings out of the
+    /// foot to do it.
+    #[serde(default)]
+    pub shift_duration: f64,
     /// Fraction of a step with both feet on the ground, at its end.
     pub double_support_ratio: f64,
     /// Height of the pendulum (the CoM over the ground) for the dynamics.
@@ -27,8 +35,18 @@ pub struct WalkParameters {
     pub torso_offset_x: f64,
     /// Forward lean of the torso, degrees.
     pub torso_pitch_deg: f64,
+    /// Extra forward lean per m/s of forward walking speed, deg/(m/s)
+    /// (the lean a fast forward walk wants tipped a sideways walk backward:
+    /// 1-3 m of backward drift over 5 m live, 2026-12-13). Absent: 0.
+    #[serde(default)]
+    pub torso_pitch_deg_per_mps: f64,
     /// Lateral distance between the two soles' centres when standing.
     pub foot_separation: f64,
+    /// Swing foot's speed profile: the fraction of the swing spent speeding
+    /// up (and as much slowing down) of a trapezoidal profile, in (0, 0.5];
+    /// absent or 0: the cosine profile.
+    #[serde(default)]
+    pub swing_ramp: f64,
     /// Swing foot's highest point over the ground.
     pub foot_lift: f64,
     /// ZMP reference ahead of the sole centre.
@@ -43,6 +61,11 @@ pub struct WalkParameters {
     pub max_sideways: f64,
     /// Largest turning speed, degrees/s.
     pub max_turn_deg: f64,
+    /// Added to the forward command, m/s, fading out linearly to nothing
+    /// at the forward and backward limits: cancels the walk's own drift
+    /// (see footsteps::trimmed_forward). Absent: 0.
+    #[serde(default)]
+    pub forward_trim: f64,
     /// Largest change of the forward step length between two steps, m.
     pub max_step_change: f64,
     /// Shoulder pitch swing per metre of the opposite foot's advance, deg/m.
@@ -156,12 +179,28 @@ impl WalkParameters {
                 self.double_support_ratio
             ));
         }
+        if !(0.0..=0.5).contains(&self.swing_ramp) {
+            return Err(format!(
+                "swing_ramp = {}: must be in [0, 0.5]",
+                self.swing_ramp
+            ));
+        }
+        if self.shift_duration > 2.0 {
+            return Err(format!(
+                "shift_duration = {}: at most 2 s",
+                self.shift_duration
+            ));
+        }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
         }
         let all = [
             self.torso_offset_x,
             self.torso_pitch_deg,
+            self.torso_pitch_deg_per_mps,
+            self.shift_duration,
+            self.swing_ramp,
+            self.forward_trim,
             self.foot_lift,
             self.zmp_offset_x,
             self.zmp_offset_y,
