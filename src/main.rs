@@ -10,7 +10,7 @@ use nao3d::agent::brain::Brain;
 use nao3d::agent::player::{self, PlayerConfig};
 use nao3d::protocol::RobotType;
 use nao3d::skills::joint_control::JointControlGains;
-use nao3d::skills::kick::{KickKind, KickOrder, KickParameterSet};
+use nao3d::skills::kick::{KickOrder, KickParameterSet};
 use nao3d::skills::stand::StandPose;
 use nao3d::skills::walk::{WalkCommand, WalkParameterSet, WalkToParams};
 use nao3d::strategy::behaviour::BehaviourParams;
@@ -59,7 +59,7 @@ enum Command {
         /// not allowed: "long" or "pass:DIST" (m), optionally "@DEG" for
         /// the direction in the team frame (default 0, toward the
         /// opponent goal), e.g. "pass:5@45".
-        #[arg(long, value_name = "long|pass:DIST[@DEG]", value_parser = parse_kick_order, conflicts_with = "scripted_walk")]
+        #[arg(long, value_name = "long|pass:DIST[@DEG]", value_parser = KickOrder::parse, conflicts_with = "scripted_walk")]
         scripted_kick: Option<KickOrder>,
         /// Folder with the data files (params/, formations/, motions/,
         /// setplays/).
@@ -103,34 +103,6 @@ fn parse_walk_command(text: &str) -> Result<WalkCommand, String> {
     }
 }
 
-fn parse_kick_order(text: &str) -> Result<KickOrder, String> {
-    let (kind, deg) = match text.split_once('@') {
-        Some((k, d)) => (
-            k,
-            d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?,
-        ),
-        None => (text, 0.0),
-    };
-    let kind = match kind.trim().split_once(':') {
-        None if kind.trim() == "long" => KickKind::Long,
-        Some(("pass", d)) => {
-            let distance = d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?;
-            if !(distance.is_finite() && distance > 0.0) {
-                return Err("pass distance: a positive number of metres".to_owned());
-            }
-            KickKind::Pass { distance }
-        }
-        _ => return Err("expected long or pass:DIST, then optionally @DEG".to_owned()),
-    };
-    if !deg.is_finite() {
-        return Err("direction: a finite number of degrees".to_owned());
-    }
-    Ok(KickOrder {
-        kind,
-        direction: deg.to_radians(),
-    })
-}
-
 fn init_logging() {
     use tracing_subscriber::EnvFilter;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
@@ -155,6 +127,8 @@ fn load_brain(
     let formation = BeamFormation::load(&data.join("formations/beam.toml")).map_err(|e| s(&e))?;
     let walk = WalkParameterSet::load(&data.join("params/walk.toml")).map_err(|e| s(&e))?;
     let kick = KickParameterSet::load(&data.join("params/kick.toml")).map_err(|e| s(&e))?;
+    let long_kick = nao3d::skills::kick::LongKickMotion::load(&data.join("motions"))
+        .map_err(|e| e.join("\n"))?;
     let motions = nao3d::skills::getup::GetUpMotions::load(&data.join("motions"))
         .map_err(|e| e.join("\n"))?;
     let getup = nao3d::skills::getup::GetUpParams::load(&data.join("params/getup.toml"))
@@ -180,6 +154,7 @@ fn load_brain(
         .with_team(team)
         .with_walk_parameters(&walk)
         .with_kick_parameters(&kick, &walk)
+        .with_long_kick(long_kick)
         .with_joint_control(gains)
         .with_walk_to(walk_to)
         .with_behaviour(behaviour)
@@ -305,24 +280,6 @@ fn main() -> ExitCode {
                     ExitCode::FAILURE
                 }
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn kick_orders_parse_and_bad_ones_are_refused() {
-        let k = parse_kick_order("long").unwrap();
-        assert_eq!(k.kind, KickKind::Long);
-        assert_eq!(k.direction, 0.0);
-        let k = parse_kick_order("pass:5@45").unwrap();
-        assert_eq!(k.kind, KickKind::Pass { distance: 5.0 });
-        assert!((k.direction - 45f64.to_radians()).abs() < 1e-12);
-        for bad in ["", "pass", "pass:-1", "pass:x", "long@", "long@nan", "shot"] {
-            assert!(parse_kick_order(bad).is_err(), "{bad:?}");
         }
     }
 }

@@ -12,7 +12,7 @@ use crate::setplay::bind::BoundSetplay;
 use crate::skills::getup::{GetUp, GetUpInput, GetUpMotions, GetUpParams, Posture};
 use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
-use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill};
+use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill, LongKickMotion};
 use crate::skills::pose::LegPoseParams;
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{
@@ -117,7 +117,8 @@ impl Brain {
     ) -> Brain {
         let walk_set = WalkParameterSet::builtin();
         let walk = WalkSkill::new(walk_set.for_type(robot_type).clone(), robot_type, &stand);
-        let kick = kick_behaviour(&KickParameterSet::builtin(), &walk_set, robot_type, &stand);
+        let kick = kick_behaviour(&KickParameterSet::builtin(), &walk_set, robot_type, &stand)
+            .with_long_motion(LongKickMotion::builtin(), robot_type);
         Brain {
             robot_type,
             requested_unum: unum,
@@ -221,7 +222,18 @@ impl Brain {
         kick: &KickParameterSet,
         walk: &WalkParameterSet,
     ) -> Brain {
+        let long = self.kick.long_motion().cloned();
         self.kick = kick_behaviour(kick, walk, self.robot_type, &self.stand);
+        if let Some(m) = long {
+            self.kick = self.kick.with_long_motion(m, self.robot_type);
+        }
+        self
+    }
+
+    /// Uses this long-kick motion (`motions/kick_long.toml` of the data
+    /// folder) instead of the built-in copy.
+    pub fn with_long_kick(mut self, motion: LongKickMotion) -> Brain {
+        self.kick = self.kick.with_long_motion(motion, self.robot_type);
         self
     }
 

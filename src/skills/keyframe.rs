@@ -475,6 +475,27 @@ impl Motion {
         Motion::parse(path, &text)
     }
 
+    /// This motion with the durations of the frames named `name` (their
+    /// per-type overrides too) multiplied by `factor` (> 0): a kick's power
+    /// from one file, a slower strike for a shorter pass.
+    pub fn with_frames_scaled(&self, name: &str, factor: f64) -> Motion {
+        let mut m = self.clone();
+        if !(factor.is_finite() && factor > 0.0) {
+            return m;
+        }
+        for f in m
+            .frames
+            .iter_mut()
+            .filter(|f| f.name.as_deref() == Some(name))
+        {
+            f.duration *= factor;
+            for o in &mut f.overrides {
+                o.duration = o.duration.map(|d| d * factor);
+            }
+        }
+        m
+    }
+
     /// Total duration for a type, s.
     pub fn duration(&self, robot_type: RobotType) -> f64 {
         self.frames
@@ -823,6 +844,18 @@ joints = { left_knee_pitch = -100.0 }
         assert_eq!(j1[JointId::RightKneePitch], Some((-90.0f64).to_radians()));
         let (_, j0) = m.frames[1].for_type(ty(0));
         assert_eq!(j0[JointId::RightKneePitch], None);
+    }
+
+    #[test]
+    fn scaling_named_frames_changes_only_them_and_their_overrides() {
+        let m = motion();
+        let s = m.with_frames_scaled("bend", 2.0);
+        assert!((s.duration(ty(0)) - 0.8).abs() < 1e-12);
+        assert!((s.duration(ty(3)) - 0.9).abs() < 1e-12);
+        assert_eq!(s.frames[1], m.frames[1]);
+        // a bad factor leaves the motion as it was
+        assert_eq!(m.with_frames_scaled("bend", f64::NAN), m);
+        assert_eq!(m.with_frames_scaled("none", 3.0), m);
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub enum BenchKind {
     /// Fall forward or backward on purpose, then get up: success, time
     /// from lying to stable standing.
     Getup(super::getup_bench::GetUpArgs),
+    /// Approach the ball from 0.5 m behind it and kick: ball travel,
+    /// direction error, time to contact, falls.
+    Kick(super::kick_bench::KickArgs),
 }
 
 #[derive(Debug, Args)]
@@ -279,6 +282,7 @@ pub fn run_bench(a: BenchArgs) -> ExitCode {
         BenchKind::Stand(s) => run_stand(s),
         BenchKind::Walk(w) => super::walk_bench::run_walk(w),
         BenchKind::Getup(g) => super::getup_bench::run_getup(g),
+        BenchKind::Kick(k) => super::kick_bench::run_kick(k),
     }
 }
 

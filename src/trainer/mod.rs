@@ -8,6 +8,7 @@ pub mod cli;
 pub mod declaration;
 pub mod fitness;
 pub mod getup_bench;
+pub mod kick_bench;
 pub mod monitor;
 pub mod monitor_cmd;
 pub mod players;

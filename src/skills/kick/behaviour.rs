@@ -1,13 +1,19 @@
 //! A kick order carried out: approach with the walk until the ball is in
 //! the kick pose's tolerances, stop, kick once, stand. What the Brain runs
 //! for `Order::Kick`; it owns the kick skill and drives the walk skill it
-//! is given, so the Brain needs one call.
+//! is given, so the Brain needs one call. The kick is the IK kick
+//! ([`KickSkill`]) or, for the long kick and passes beyond the IK kick's
+//! reach, the keyframe motion ([`LongKickMotion`]), each approached with
+//! its own wanted ball place.
 
 use nalgebra::{Vector2, Vector3};
 
 use super::approach::{approach, ApproachStep, Tolerances};
+use super::long_kick::LongKickMotion;
 use super::skill::{KickKind, KickSkill};
-use crate::protocol::Joints;
+use crate::protocol::{Joints, RobotType};
+use crate::skills::joint_control::CYCLE;
+use crate::skills::keyframe::{BodyState, KeyframePlayer, Progress};
 use crate::skills::walk::{WalkMode, WalkRequest, WalkSkill};
 use crate::world::World;
 
@@ -18,6 +24,38 @@ pub struct KickOrder {
     /// Kick direction in the team frame, rad (0 = toward the opponent
     /// goal); relative to the robot's heading while it is unknown.
     pub direction: f64,
+}
+
+impl KickOrder {
+    /// Parses `long` or `pass:DIST`, then optionally `@DEG` (the kick
+    /// direction, team frame): the command line's kick orders.
+    pub fn parse(text: &str) -> Result<KickOrder, String> {
+        let (kind, deg) = match text.split_once('@') {
+            Some((k, d)) => (
+                k,
+                d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?,
+            ),
+            None => (text, 0.0),
+        };
+        let kind = match kind.trim().split_once(':') {
+            None if kind.trim() == "long" => KickKind::Long,
+            Some(("pass", d)) => {
+                let distance = d.trim().parse::<f64>().map_err(|e| format!("{d:?}: {e}"))?;
+                if !(distance.is_finite() && distance > 0.0) {
+                    return Err("pass distance: a positive number of metres".to_owned());
+                }
+                KickKind::Pass { distance }
+            }
+            _ => return Err("expected long or pass:DIST, then optionally @DEG".to_owned()),
+        };
+        if !deg.is_finite() {
+            return Err("direction: a finite number of degrees".to_owned());
+        }
+        Ok(KickOrder {
+            kind,
+            direction: deg.to_radians(),
+        })
+    }
 }
 
 /// Seconds after a kick before the behaviour may kick again (the ball
@@ -40,6 +78,12 @@ enum State {
 pub struct KickBehaviour {
     skill: KickSkill,
     tolerances: Tolerances,
+    /// The keyframe kick's motion and the type it plays for, and its
+    /// approach tolerances (the IK kick's with its own wanted ball place).
+    long: Option<(LongKickMotion, RobotType)>,
+    long_tolerances: Tolerances,
+    /// The keyframe kick under way.
+    keyframe: Option<KeyframePlayer>,
     state: State,
     /// Since when the walk has been standing (the body settles before a
     /// kick starts).
@@ -50,19 +94,70 @@ impl KickBehaviour {
     pub fn new(skill: KickSkill) -> KickBehaviour {
         KickBehaviour {
             tolerances: Tolerances::from_parameters(skill.parameters()),
+            long_tolerances: long_tolerances(&skill, [0.0; 8]),
+            long: None,
+            keyframe: None,
             skill,
             state: State::Approach,
             standing_since: None,
         }
     }
 
+    /// Plays `motion` for `robot_type` as the long kick (when
+    /// `long_keyframe`) and for passes beyond the IK kick's reach.
+    pub fn with_long_motion(mut self, motion: LongKickMotion, robot_type: RobotType) -> Self {
+        self.long = Some((motion, robot_type));
+        self
+    }
+
+    /// The keyframe kick's motion, if any.
+    pub fn long_motion(&self) -> Option<&LongKickMotion> {
+        self.long.as_ref().map(|(m, _)| m)
+    }
+
     /// Uses a setplay's approach deltas (thesis §4.4 order).
     pub fn set_deltas(&mut self, deltas: [f64; 8]) {
         self.tolerances = Tolerances::from_parameters(self.skill.parameters()).with_deltas(deltas);
+        self.long_tolerances = long_tolerances(&self.skill, deltas);
     }
 
     pub fn kicking(&self) -> bool {
         self.state == State::Kicking
+    }
+
+    /// The keyframe kick's strike stretch for `kind`, or `None` when the
+    /// IK kick serves it.
+    pub fn keyframe_stretch(&self, kind: KickKind) -> Option<f64> {
+        self.long.as_ref()?;
+        let p = self.skill.parameters();
+        match kind {
+            KickKind::Long => p.long_keyframe.then_some(1.0),
+            KickKind::Pass { distance } => p.keyframe_pass_stretch(distance),
+        }
+    }
+
+    /// One cycle of the keyframe kick under way, or `None` once it is over.
+    fn keyframe_step(&mut self, world: &World) -> Option<(Joints<Option<f64>>, Joints<f64>)> {
+        let player = self.keyframe.as_mut()?;
+        if world.fallen {
+            self.keyframe = None;
+            return None;
+        }
+        let up = world.body.orientation.rotation().column(2).z;
+        let body = BodyState {
+            angles: world.body.joints.map(|_, v| Some(*v)),
+            torso_tilt: up.clamp(-1.0, 1.0).acos(),
+            angular_speed: world.body.gyro.norm(),
+        };
+        let s = player.step(CYCLE, &body);
+        match s.progress {
+            Progress::Running { .. } => Some((s.targets, s.speeds)),
+            Progress::Finished | Progress::Aborted { .. } => {
+                tracing::info!(progress = ?s.progress, tilt_deg = body.torso_tilt.to_degrees(), "keyframe kick over");
+                self.keyframe = None;
+                None
+            }
+        }
     }
 
     fn track_standing(&mut self, now: f64, walk: &WalkSkill) {
@@ -95,6 +190,14 @@ impl KickBehaviour {
                 if world.fallen {
                     self.skill.abort();
                 }
+                if self.keyframe.is_some() {
+                    if let Some((targets, speeds)) = self.keyframe_step(world) {
+                        return (targets, Some(speeds));
+                    }
+                    tracing::info!(time = now, "keyframe kick done");
+                    self.state = State::Done { since: now };
+                    return (stand(walk), None);
+                }
                 match self.skill.step(gyro) {
                     Some(out) => return (out.targets, Some(out.speeds)),
                     None => {
@@ -126,9 +229,15 @@ impl KickBehaviour {
                 };
                 let heading = world.torso_heading().unwrap_or(0.0);
                 let relative = wrap(order.direction - heading);
+                let stretch = self.keyframe_stretch(order.kind);
+                let tolerances = if stretch.is_some() {
+                    &self.long_tolerances
+                } else {
+                    &self.tolerances
+                };
                 match approach(
                     self.skill.parameters(),
-                    &self.tolerances,
+                    tolerances,
                     self.skill.stance(),
                     ball,
                     relative,
@@ -150,6 +259,16 @@ impl KickBehaviour {
                                 ball_y = ball.y,
                                 "kick start"
                             );
+                            if let (Some(stretch), Some((motion, robot_type))) =
+                                (stretch, self.long.as_ref())
+                            {
+                                self.keyframe = Some(motion.player(*robot_type, side, stretch));
+                                self.state = State::Kicking;
+                                if let Some((targets, speeds)) = self.keyframe_step(world) {
+                                    return (targets, Some(speeds));
+                                }
+                                return (stand(walk), None);
+                            }
                             self.skill.start(order.kind, side, direction, ball);
                             self.state = State::Kicking;
                             if let Some(out) = self.skill.step(gyro) {
@@ -162,6 +281,22 @@ impl KickBehaviour {
             }
         }
     }
+}
+
+/// The keyframe kick's approach tolerances: the IK kick's box and angles
+/// around the keyframe kick's own wanted ball place, with a setplay's
+/// deltas.
+fn long_tolerances(skill: &KickSkill, deltas: [f64; 8]) -> Tolerances {
+    let p = skill.parameters();
+    let base = Tolerances::from_parameters(p);
+    Tolerances {
+        dist_to_ball: p.long_dist_to_ball,
+        rel_desired_pos_y: p.long_rel_desired_pos_y,
+        min_x: base.min_x - p.dist_to_ball + p.long_dist_to_ball,
+        max_x: base.max_x - p.dist_to_ball + p.long_dist_to_ball,
+        ..base
+    }
+    .with_deltas(deltas)
 }
 
 /// An angle into (-pi, pi].
@@ -177,7 +312,20 @@ fn wrap(a: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::wrap;
+    use super::{wrap, KickKind, KickOrder};
+
+    #[test]
+    fn kick_orders_parse_and_bad_ones_are_refused() {
+        let k = KickOrder::parse("long").unwrap();
+        assert_eq!(k.kind, KickKind::Long);
+        assert_eq!(k.direction, 0.0);
+        let k = KickOrder::parse("pass:5@45").unwrap();
+        assert_eq!(k.kind, KickKind::Pass { distance: 5.0 });
+        assert!((k.direction - 45f64.to_radians()).abs() < 1e-12);
+        for bad in ["", "pass", "pass:-1", "pass:x", "long@", "long@nan", "shot"] {
+            assert!(KickOrder::parse(bad).is_err(), "{bad:?}");
+        }
+    }
 
     #[test]
     fn wrap_keeps_angles_in_range() {

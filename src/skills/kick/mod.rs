@@ -2,18 +2,21 @@
 //! a planned path through the ball toward the wanted direction
 //! ([`path`]), the leg IK turns it into joints each cycle and the support
 //! side balances ([`skill`]); passes scale the swing by a distance mapping
-//! fitted on the live server, the long kick swings fully ([`parameters`],
-//! `params/kick.toml`); the approach walks into the §4.4 tolerances
+//! fitted on the live server ([`parameters`], `params/kick.toml`); the long
+//! kick is a keyframe motion that swings the whole leg at full speed
+//! ([`long_kick`], `motions/kick_long.toml`); the approach walks into the §4.4 tolerances
 //! ([`approach`]); [`behaviour`] runs approach and kick for one order;
 //! [`choice`] tells strategy what to expect of each kick.
 
 pub mod approach;
 pub mod behaviour;
 pub mod choice;
+pub mod long_kick;
 pub mod parameters;
 pub mod path;
 pub mod skill;
 
 pub use behaviour::{KickBehaviour, KickOrder};
+pub use long_kick::LongKickMotion;
 pub use parameters::{KickParameterSet, KickParameters};
 pub use skill::{KickKind, KickSkill};

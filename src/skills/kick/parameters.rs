@@ -51,6 +51,17 @@ pub struct KickParameters {
     pub kick_ang_region_error_deg: f64,
     pub long_power: f64,
     pub pass_table: Vec<[f64; 2]>,
+    /// The long kick is the keyframe motion (`motions/kick_long.toml`);
+    /// false: the IK kick at `long_power`.
+    pub long_keyframe: bool,
+    /// The keyframe kick's wanted ball place: distance from the kicking
+    /// sole's front edge to the ball centre, and its lateral offset, m.
+    pub long_dist_to_ball: f64,
+    pub long_rel_desired_pos_y: f64,
+    /// Passes beyond the IK pass table's reach: (distance m, strike
+    /// stretch) points for the keyframe kick, piecewise linear; the
+    /// stretch (>= 1) lengthens its strike frames. Empty: no such passes.
+    pub keyframe_pass_table: Vec<[f64; 2]>,
     pub long_distance: f64,
     pub long_spread: f64,
     pub pass_spread: f64,
@@ -130,6 +141,33 @@ impl KickParameters {
         t.last().map_or(self.long_power, |l| l[1]).min(1.0)
     }
 
+    /// The farthest pass the IK kick's table serves, m.
+    pub fn ik_pass_reach(&self) -> f64 {
+        self.pass_table.last().map_or(0.0, |l| l[0])
+    }
+
+    /// The keyframe kick's strike stretch for a pass of `distance` m, or
+    /// `None` when the IK kick serves it (within its table's reach, or no
+    /// keyframe table): piecewise linear through `keyframe_pass_table`,
+    /// held at its ends.
+    pub fn keyframe_pass_stretch(&self, distance: f64) -> Option<f64> {
+        let t = &self.keyframe_pass_table;
+        let first = t.first()?;
+        if distance <= self.ik_pass_reach() {
+            return None;
+        }
+        if distance <= first[0] {
+            return Some(first[1]);
+        }
+        for w in t.windows(2) {
+            let ([d0, s0], [d1, s1]) = (w[0], w[1]);
+            if distance <= d1 {
+                return Some(s0 + (distance - d0) / (d1 - d0) * (s1 - s0));
+            }
+        }
+        t.last().map(|l| l[1])
+    }
+
     /// Checks what the motion relies on.
     pub fn validate(&self) -> Result<(), String> {
         let durations = [
@@ -191,7 +229,27 @@ impl KickParameters {
         {
             return Err("pass_table: finite distances and positive powers".to_owned());
         }
+        if self
+            .keyframe_pass_table
+            .windows(2)
+            .any(|w| !(w[0][0] < w[1][0] && w[0][1] >= w[1][1]))
+        {
+            return Err(
+                "keyframe_pass_table: distances must rise strictly and stretches \
+                 must not rise"
+                    .to_owned(),
+            );
+        }
+        if self
+            .keyframe_pass_table
+            .iter()
+            .any(|[d, s]| !(d.is_finite() && s.is_finite() && (1.0..=5.0).contains(s)))
+        {
+            return Err("keyframe_pass_table: finite distances, stretches in [1, 5]".to_owned());
+        }
         let rest = [
+            self.long_dist_to_ball,
+            self.long_rel_desired_pos_y,
             self.torso_lean_deg,
             self.torso_forward,
             self.feed_forward,
@@ -345,5 +403,25 @@ mod tests {
         assert!((p.pass_power(1.0) - 0.2).abs() < 1e-12);
         assert!((p.pass_power(20.0) - 1.0).abs() < 1e-12);
         assert!(p.pass_power(5.0) < p.pass_power(7.0));
+    }
+
+    #[test]
+    fn keyframe_passes_start_beyond_the_ik_reach_and_soften_with_distance() {
+        let mut p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        p.pass_table = vec![[0.5, 0.4], [2.0, 1.0]];
+        p.keyframe_pass_table = vec![[3.0, 2.0], [9.0, 1.0]];
+        assert_eq!(p.keyframe_pass_stretch(1.5), None);
+        assert_eq!(p.keyframe_pass_stretch(2.5), Some(2.0));
+        assert!((p.keyframe_pass_stretch(6.0).unwrap() - 1.5).abs() < 1e-12);
+        assert_eq!(p.keyframe_pass_stretch(30.0), Some(1.0));
+        p.validate().unwrap();
+        p.keyframe_pass_table = vec![[3.0, 1.0], [9.0, 2.0]];
+        assert!(p.validate().is_err(), "a stretch rising with distance");
+        p.keyframe_pass_table = vec![[3.0, 0.5]];
+        assert!(p.validate().is_err(), "a stretch under 1");
+        p.keyframe_pass_table.clear();
+        assert_eq!(p.keyframe_pass_stretch(6.0), None);
     }
 }

@@ -1,0 +1,487 @@
+//! `nao3d bench kick`: how far, how straight and how fast the player kicks
+//! (issue 7: for every type, 20 kicks from a standing start 0.5 m behind
+//! the ball; long kick mean travel >= 12 m, pass of 5 m median distance
+//! error <= 0.75 m, direction median <= 5 deg, at most 1 fall in 20).
+//!
+//! Each trial fields a fresh player with [`Order::Kick`]; in
+//! BeforeKickOff the trainer moves it `--behind` metres behind the ball,
+//! facing +x (the walking direction), and the ball to its start; at PlayOn
+//! the player approaches and kicks. The ball starts 9 m back from the
+//! field centre along the kick direction, so a 20 m kick in any direction
+//! stays on the field. Everything is measured from the monitor's ground
+//! truth ([`KickTrack`]): contact is the first ball motion over
+//! [`CONTACT_MOVE`] from its start; the ball rests once it moved less than
+//! [`REST_SPEED`] for [`REST_HOLD`]; travel is rest point to start; the
+//! direction error is its bearing against the order's (counted only past
+//! [`DIRECTION_MIN_TRAVEL`]); a fall is the torso under
+//! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use futures_util::future::LocalBoxFuture;
+use tracing::error;
+
+use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
+use super::cli::{progress, runtime, CommonArgs};
+use super::monitor::{AgentPose, PlayMode, TrainerCommand};
+use super::players::{BrainFactory, PlayerData, PlayerSpec};
+use super::trial::{TrialError, Worker};
+use crate::protocol::RobotType;
+use crate::skills::kick::{KickKind, KickOrder, KickParameterSet, LongKickMotion};
+use crate::strategy::Order;
+
+/// Ball motion from its start that counts as the contact, m.
+pub const CONTACT_MOVE: f64 = 0.02;
+/// Ball speed under which it counts as still, m/s.
+pub const REST_SPEED: f64 = 0.02;
+/// The ball must stay still this long to be at rest, s.
+pub const REST_HOLD: f64 = 0.6;
+/// Travel under which no direction is counted, m (a dribble's wobble).
+pub const DIRECTION_MIN_TRAVEL: f64 = 0.3;
+/// After the contact the ball has this long to come to rest, game s.
+pub const ROLL_LIMIT: f64 = 20.0;
+/// Ball centre height at rest, m (its radius).
+const BALL_Z: f64 = 0.042;
+/// How far back from the field centre the ball starts, along the kick
+/// direction, m.
+const START_BACK: f64 = 9.0;
+
+#[derive(Debug, Args)]
+pub struct KickArgs {
+    /// Robot type, 0..=4.
+    #[arg(long = "type", value_parser = clap::value_parser!(u8).range(0..=4), default_value_t = 0)]
+    pub robot_type: u8,
+    /// The kick: long or pass:DIST, then optionally @DEG (direction off
+    /// the robot's starting heading, +x).
+    #[arg(long, value_name = "long|pass:DIST[@DEG]", value_parser = KickOrder::parse, default_value = "long")]
+    pub kick: KickOrder,
+    #[arg(long, default_value_t = 10)]
+    pub trials: usize,
+    #[arg(long, default_value_t = 1)]
+    pub servers: usize,
+    /// Torso centre this far behind the ball at the start, m.
+    #[arg(long, default_value_t = 0.5)]
+    pub behind: f64,
+    /// A trial without contact ends this many game seconds after PlayOn.
+    #[arg(long, default_value_t = 20.0)]
+    pub timeout: f64,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// The kick bench's columns.
+pub const KICK_COLUMNS: [&str; 8] = [
+    "travel_m",
+    "dir_err_deg",
+    "dist_err_m",
+    "contact_s",
+    "fell",
+    "max_ball_z_m",
+    "roll_s",
+    "wall_s",
+];
+
+/// One kick trial, measured from monitor samples (global frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickTrack {
+    start: [f64; 2],
+    t0: Option<f64>,
+    last: Option<(f64, [f64; 2])>,
+    still_since: Option<f64>,
+    /// Game seconds from PlayOn to the contact.
+    pub contact: Option<f64>,
+    /// Where the ball came to rest (or the last place seen in play).
+    pub rest: Option<[f64; 2]>,
+    /// Game seconds from the contact to the rest.
+    pub roll: Option<f64>,
+    pub fell: bool,
+    pub max_ball_z: f64,
+}
+
+impl KickTrack {
+    pub fn new(start: [f64; 2]) -> KickTrack {
+        KickTrack {
+            start,
+            t0: None,
+            last: None,
+            still_since: None,
+            contact: None,
+            rest: None,
+            roll: None,
+            fell: false,
+            max_ball_z: 0.0,
+        }
+    }
+
+    /// Takes one sample: game time, ball centre, torso height. Returns
+    /// whether the trial is over (the ball at rest, or a time limit).
+    pub fn add(&mut self, time: f64, ball: [f64; 3], torso_z: f64, timeout: f64) -> bool {
+        let t0 = *self.t0.get_or_insert(time);
+        self.fell |= torso_z < AgentPose::FALLEN_HEIGHT;
+        let xy = [ball[0], ball[1]];
+        let moved = dist(xy, self.start);
+        if self.contact.is_none() && moved > CONTACT_MOVE {
+            self.contact = Some(time - t0);
+        }
+        let Some(contact) = self.contact else {
+            self.last = Some((time, xy));
+            if time - t0 > timeout {
+                self.rest = Some(xy);
+                return true;
+            }
+            return false;
+        };
+        self.max_ball_z = self.max_ball_z.max(ball[2] - BALL_Z);
+        let speed = match self.last {
+            Some((t, p)) if time > t => dist(xy, p) / (time - t),
+            _ => f64::INFINITY,
+        };
+        self.last = Some((time, xy));
+        if speed < REST_SPEED {
+            let since = *self.still_since.get_or_insert(time);
+            if time - since >= REST_HOLD - 1e-9 {
+                self.rest = Some(xy);
+                self.roll = Some(since - t0 - contact);
+                return true;
+            }
+        } else {
+            self.still_since = None;
+        }
+        if time - t0 - contact > ROLL_LIMIT {
+            self.rest = Some(xy);
+            self.roll = Some(time - t0 - contact);
+            return true;
+        }
+        false
+    }
+
+    /// The play left PlayOn (out, goal): the ball's last place in play
+    /// counts as its rest.
+    pub fn play_ended(&mut self) {
+        if self.rest.is_none() {
+            self.rest = self.last.map(|(_, p)| p);
+        }
+    }
+
+    /// Ball travel, m.
+    pub fn travel(&self) -> f64 {
+        self.rest.map_or(0.0, |r| dist(r, self.start))
+    }
+
+    /// Bearing of the travel against `direction` (rad, global), degrees,
+    /// counter-clockwise positive; `None` for short travel.
+    pub fn direction_error(&self, direction: f64) -> Option<f64> {
+        let r = self.rest?;
+        if self.travel() < DIRECTION_MIN_TRAVEL {
+            return None;
+        }
+        let bearing = (r[1] - self.start[1]).atan2(r[0] - self.start[0]);
+        let e = (bearing - direction + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        Some(e.to_degrees())
+    }
+
+    /// The row of [`KICK_COLUMNS`] (without the wall time); `wanted`: a
+    /// pass's distance.
+    pub fn row(&self, direction: f64, wanted: Option<f64>) -> Vec<f64> {
+        vec![
+            self.travel(),
+            self.direction_error(direction).unwrap_or(f64::NAN),
+            wanted.map_or(f64::NAN, |w| self.travel() - w),
+            self.contact.unwrap_or(f64::NAN),
+            f64::from(u8::from(self.fell)),
+            self.max_ball_z,
+            self.roll.unwrap_or(f64::NAN),
+        ]
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// The ball's start for a kick toward `direction` (rad, global).
+pub fn ball_start(direction: f64) -> [f64; 2] {
+    [-START_BACK * direction.cos(), -START_BACK * direction.sin()]
+}
+
+/// Median of the finite values, `None` without any.
+pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let mut v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    Some(if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    })
+}
+
+/// Settle updates after the move, before PlayOn (0.04 s each).
+const SETTLE_UPDATES: u32 = 25;
+
+async fn kick_attempt(
+    w: &mut Worker,
+    spec: &PlayerSpec,
+    brains: &BrainFactory,
+    a: &KickArgs,
+) -> Result<Vec<f64>, TrialError> {
+    let started = Instant::now();
+    let players = w
+        .prepare(
+            std::slice::from_ref(spec),
+            brains,
+            Duration::from_secs(20),
+            25,
+        )
+        .await?;
+    let direction = a.kick.direction;
+    let start = ball_start(direction);
+    let z = w
+        .monitor()
+        .last()
+        .and_then(|s| s.agent(spec.side, spec.unum))
+        .map_or(0.37, |p| p.position.z + 0.005);
+    let place = [
+        TrainerCommand::MoveAgent {
+            side: spec.side,
+            unum: spec.unum,
+            pos: [start[0] - a.behind, start[1], z],
+            yaw_deg: Some(-90.0),
+        },
+        TrainerCommand::Ball {
+            pos: [start[0], start[1], BALL_Z],
+            vel: Some([0.0; 3]),
+        },
+    ];
+    w.monitor().send(&place)?;
+    for _ in 0..SETTLE_UPDATES {
+        w.monitor().next().await?;
+    }
+    w.monitor().send(&[
+        TrainerCommand::Ball {
+            pos: [start[0], start[1], BALL_Z],
+            vel: Some([0.0; 3]),
+        },
+        TrainerCommand::PlayMode(PlayMode::PlayOn),
+    ])?;
+    let mut track = KickTrack::new(start);
+    let mut playing = false;
+    loop {
+        let s = w.monitor().next().await?;
+        if s.play_mode != Some(PlayMode::PlayOn) {
+            if playing {
+                track.play_ended();
+                break;
+            }
+            continue;
+        }
+        playing = true;
+        let Some(p) = s.agent(spec.side, spec.unum) else {
+            return Err(TrialError::Failed {
+                server: w.id,
+                message: "the robot left the field".into(),
+            });
+        };
+        let Some(ball) = s.ball else { continue };
+        tracing::debug!(
+            time = s.time,
+            torso = ?[p.position.x, p.position.y, p.position.z],
+            tilt_deg = p.up.z.clamp(-1.0, 1.0).acos().to_degrees(),
+            ball = ?[ball.x, ball.y, ball.z],
+            "kick bench"
+        );
+        if track.add(s.time, [ball.x, ball.y, ball.z], p.position.z, a.timeout) {
+            break;
+        }
+    }
+    w.keep(players);
+    let wanted = match a.kick.kind {
+        KickKind::Pass { distance } => Some(distance),
+        KickKind::Long => None,
+    };
+    let mut row = track.row(direction, wanted);
+    row.push(started.elapsed().as_secs_f64());
+    Ok(row)
+}
+
+/// The brains of a kick bench: the data folder's players with its kick
+/// parameters and long-kick motion, ordered to kick.
+fn kick_brains(a: &KickArgs) -> Result<BrainFactory, String> {
+    let mut data = PlayerData::load(&a.common.data).map_err(|e| e.to_string())?;
+    let kick = KickParameterSet::load(&a.common.data.join("params/kick.toml"))
+        .map_err(|e| e.to_string())?;
+    let long = LongKickMotion::load(&a.common.data.join("motions")).map_err(|e| e.join("\n"))?;
+    data.order = Some(Order::Kick(a.kick));
+    let walk = data.walk.clone();
+    let base = data.brains();
+    Ok(Arc::new(move |spec: &PlayerSpec| {
+        base(spec)
+            .with_kick_parameters(&kick, &walk)
+            .with_long_kick(long.clone())
+    }))
+}
+
+pub fn run_kick(a: KickArgs) -> ExitCode {
+    let Some(robot_type) = RobotType::new(a.robot_type) else {
+        return ExitCode::from(2);
+    };
+    if !(a.behind.is_finite() && a.behind > 0.0 && a.timeout.is_finite() && a.timeout > 0.0) {
+        error!("--behind and --timeout must be positive");
+        return ExitCode::from(2);
+    }
+    let brains = match kick_brains(&a) {
+        Ok(b) => b,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let Some(rt) = runtime() else {
+        return ExitCode::FAILURE;
+    };
+    let spec = bench_player(robot_type);
+    let settings = bench_servers(&a.common);
+    let bar = progress(a.trials, "kick");
+    let attempt = |mut w: Worker,
+                   _index: usize|
+     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
+        let (spec, brains, a) = (&spec, &brains, &a);
+        Box::pin(async move {
+            let r = kick_attempt(&mut w, spec, brains, a).await;
+            (w, r)
+        })
+    };
+    let run = rt.block_on(run_bench_attempts(
+        &settings, a.trials, a.servers, &bar, &attempt,
+    ));
+    bar.finish_and_clear();
+    let (rows, servers, wall) = match run {
+        Ok(r) => r,
+        Err(e) => {
+            error!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let col = |c: usize| rows.iter().filter_map(move |r| r.values.get(c).copied());
+    let kick = match a.kick.kind {
+        KickKind::Long => "long".to_owned(),
+        KickKind::Pass { distance } => format!("pass:{distance}"),
+    };
+    let outcome = serde_json::json!({
+        "type": a.robot_type,
+        "kick": kick,
+        "direction_deg": a.kick.direction.to_degrees(),
+        "behind_m": a.behind,
+        "trials": a.trials,
+        "median_travel_m": median(col(0)),
+        "median_abs_dir_err_deg": median(col(1).map(f64::abs)),
+        "median_abs_dist_err_m": median(col(2).map(f64::abs)),
+        "median_contact_s": median(col(3)),
+        "falls": col(4).sum::<f64>(),
+    });
+    let report = BenchReport::new("kick", outcome, &KICK_COLUMNS, rows, servers, wall);
+    let out = std::io::stdout();
+    if report.write(&mut out.lock(), a.common.json).is_err() {
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Feeds the ball along `path` (time, x, y, z) with the torso at `z`.
+    fn feed(t: &mut KickTrack, path: &[(f64, f64, f64, f64)], torso_z: f64) -> bool {
+        path.iter()
+            .any(|&(time, x, y, z)| t.add(time, [x, y, z], torso_z, 20.0))
+    }
+
+    #[test]
+    fn measures_contact_travel_direction_and_rest() {
+        let mut t = KickTrack::new([-9.0, 0.0]);
+        let mut path = vec![];
+        // 2 s still, then 5 m along +x with a small drift left, then still
+        for k in 0..50 {
+            path.push((0.04 * f64::from(k), -9.0, 0.0, BALL_Z));
+        }
+        for k in 0..50 {
+            let f = f64::from(k + 1) / 50.0;
+            path.push((
+                2.0 + 0.04 * f64::from(k),
+                -9.0 + 5.0 * f,
+                0.35 * f,
+                0.3 * (1.0 - f),
+            ));
+        }
+        for k in 0..40 {
+            path.push((4.0 + 0.04 * f64::from(k), -4.0, 0.35, BALL_Z));
+        }
+        assert!(feed(&mut t, &path, 0.36));
+        assert!((t.contact.unwrap() - 2.0).abs() < 1e-9, "{:?}", t.contact);
+        assert!((t.travel() - 5.0f64.hypot(0.35)).abs() < 1e-9);
+        let e = t.direction_error(0.0).unwrap();
+        assert!((e - 0.35f64.atan2(5.0).to_degrees()).abs() < 1e-9, "{e}");
+        assert!(t.max_ball_z > 0.2);
+        assert!(!t.fell);
+        // the roll ends where the ball first stood still
+        assert!(
+            (t.roll.unwrap() - (3.96 - 2.0)).abs() < 0.05,
+            "{:?}",
+            t.roll
+        );
+        let row = t.row(0.0, Some(4.0));
+        assert_eq!(row.len(), KICK_COLUMNS.len() - 1);
+        assert!((row[2] - (t.travel() - 4.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_contact_times_out_and_a_fall_counts() {
+        let mut t = KickTrack::new([0.0, 0.0]);
+        let mut done = false;
+        let mut time = 0.0;
+        while !done && time < 30.0 {
+            done = t.add(time, [0.0, 0.0, BALL_Z], 0.1, 5.0);
+            time += 0.04;
+        }
+        assert!(done && time < 5.2);
+        assert!(t.fell);
+        assert_eq!(t.contact, None);
+        assert_eq!(t.travel(), 0.0);
+        assert_eq!(t.direction_error(0.0), None);
+        assert!(t.row(0.0, None)[3].is_nan());
+    }
+
+    #[test]
+    fn a_ball_out_of_play_rests_where_it_was_last_seen() {
+        let mut t = KickTrack::new([0.0, 0.0]);
+        t.add(0.0, [0.0, 0.0, BALL_Z], 0.36, 20.0);
+        t.add(0.04, [0.5, 0.0, BALL_Z], 0.36, 20.0);
+        t.add(0.08, [1.0, 1.0, BALL_Z], 0.36, 20.0);
+        t.play_ended();
+        assert!((t.travel() - 2f64.sqrt()).abs() < 1e-12);
+        assert!((t.direction_error(0.0).unwrap() - 45.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn ball_starts_leave_room_along_the_kick_and_medians() {
+        for deg in [0.0f64, 45.0, 90.0, -90.0] {
+            let s = ball_start(deg.to_radians());
+            let far = [
+                s[0] + 18.0 * deg.to_radians().cos(),
+                s[1] + 18.0 * deg.to_radians().sin(),
+            ];
+            assert!(far[0].abs() < 15.0 && far[1].abs() < 10.0, "{deg}: {far:?}");
+        }
+        assert_eq!(median([3.0, 1.0, f64::NAN, 2.0]), Some(2.0));
+        assert_eq!(median([4.0, 1.0]), Some(2.5));
+        assert_eq!(median([f64::NAN]), None);
+    }
+}

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""CMA-ES (pycma) over the long keyframe kick, scored by `nao3d bench kick
+--json` (issue 7). A sample is the motion genome of tools/kick_long_gen.py
+plus the ball place of the approach (long_dist_to_ball,
+long_rel_desired_pos_y in params/kick.toml); it becomes a data folder
+(links to the worktree's files, its own motions/kick_long.toml and
+params/kick.toml) and is scored by N kicks:
+
+  fitness = mean travel - FALL_PENALTY * falls / N - 0.05 * median |direction error|
+
+  tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
+
+Writes --out/log.jsonl (one line a sample) and --out/best.json (the best
+genome so far). Dev tool: it only runs nao3d commands.
+"""
+import argparse, json, os, re, subprocess, sys
+import cma
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import kick_long_gen as gen
+
+FALL_PENALTY = 4.0
+BALL = ["long_dist_to_ball", "long_rel_desired_pos_y"]
+BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [-0.05, -0.06], [0.2, 0.06]
+
+
+def make_data(root, folder, x):
+    os.makedirs(f"{folder}/motions", exist_ok=True)
+    os.makedirs(f"{folder}/params", exist_ok=True)
+    for d in ("formations", "setplays"):
+        if not os.path.exists(f"{folder}/{d}"):
+            os.symlink(f"{root}/{d}", f"{folder}/{d}")
+    for sub, own in (("params", "kick.toml"), ("motions", "kick_long.toml")):
+        for f in os.listdir(f"{root}/{sub}"):
+            if f != own and not os.path.exists(f"{folder}/{sub}/{f}"):
+                os.symlink(f"{root}/{sub}/{f}", f"{folder}/{sub}/{f}")
+    n = len(gen.NAMES)
+    with open(f"{folder}/motions/kick_long.toml", "w") as fh:
+        fh.write(gen.toml(x[:n]))
+    text = open(f"{root}/params/kick.toml").read()
+    for name, v, lo, hi in zip(BALL, x[n:], BALL_LO, BALL_HI):
+        v = min(max(v, lo), hi)
+        text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
+    with open(f"{folder}/params/kick.toml", "w") as fh:
+        fh.write(text)
+
+
+def score(report, trials):
+    rows = report["rows"]
+    travel = [r["values"][0] for r in rows]
+    falls = sum(r["values"][4] for r in rows)
+    d = report["settings"].get("median_abs_dir_err_deg") or 30.0
+    mean = sum(travel) / max(len(travel), 1)
+    return mean - FALL_PENALTY * falls / max(trials, 1) - 0.05 * d, mean, falls
+
+
+def main():
+    a = argparse.ArgumentParser()
+    a.add_argument("--type", type=int, default=0)
+    a.add_argument("--kick", default="long")
+    a.add_argument("--trials", type=int, default=3)
+    a.add_argument("--generations", type=int, default=30)
+    a.add_argument("--popsize", type=int, default=8)
+    a.add_argument("--sigma", type=float, default=0.2)
+    a.add_argument("--start", help="JSON genome to start from")
+    a.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    a.add_argument("--nao3d", default=None)
+    a.add_argument("--out", required=True)
+    args = a.parse_args()
+    nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
+    os.makedirs(args.out, exist_ok=True)
+    lo, hi = gen.LO + BALL_LO, gen.HI + BALL_HI
+    x0 = json.loads(open(args.start).read()) if args.start else gen.X0 + BALL_X0
+    # search in [0, 1] per coordinate
+    to_u = lambda x: [(v - l) / (h - l) for v, l, h in zip(x, lo, hi)]
+    to_x = lambda u: [l + min(max(v, 0.0), 1.0) * (h - l) for v, l, h in zip(u, lo, hi)]
+    es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma,
+                                  {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9})
+    best = (-1e9, None)
+    log = open(f"{args.out}/log.jsonl", "a")
+    for g in range(args.generations):
+        us = es.ask()
+        fs = []
+        for k, u in enumerate(us):
+            x = to_x(u)
+            folder = f"{args.out}/s{k}"
+            make_data(args.root, folder, x)
+            cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
+                   "--trials", str(args.trials), "--json", "--data", folder]
+            try:
+                out = subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
+                f, mean, falls = score(json.loads(out.strip().splitlines()[-1]), args.trials)
+            except Exception as e:  # a failed run scores as the worst
+                print("failed:", e, file=sys.stderr)
+                f, mean, falls = -10.0, 0.0, args.trials
+            fs.append(-f)
+            log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, x=x)) + "\n")
+            log.flush()
+            if f > best[0]:
+                best = (f, x)
+                open(f"{args.out}/best.json", "w").write(json.dumps(x))
+        es.tell(us, fs)
+        print(f"gen {g}: best {-min(fs):.3f} overall {best[0]:.3f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Writes motions/kick_long.toml from a parameter vector (CMA-ES genome).
+Dev tool for the long keyframe kick (issue 7); only writes a data file."""
+import json, sys
+
+NAMES = ["shift_roll", "shift_dur", "wind_hip", "wind_knee", "wind_ankle", "wind_dur",
+         "support_hip", "strike_hip", "strike_knee", "strike_ankle", "strike_dur",
+         "follow_dur", "support_knee", "lean_roll", "arm", "recover_dur", "lift_dur"]
+X0 = [13.0, 0.30, -10.0, -110.0, 20.0, 0.25,
+      30.0, 70.0, -10.0, -10.0, 0.10,
+      0.15, 40.0, 0.0, 40.0, 0.35, 0.2]
+LO = [6, 0.15, -25, -130, -40, 0.1, 5, 20, -60, -45, 0.04, 0.04, -90, -6, 0, 0.2, 0.08]
+HI = [20, 0.8, 30, -50, 60, 0.5, 60, 100, 0, 50, 0.3, 0.4, -10, 6, 90, 0.8, 0.5]
+
+def clip(x):
+    return [min(max(v, lo), hi) for v, lo, hi in zip(x, LO, HI)]
+
+def toml(x, header=""):
+    p = dict(zip(NAMES, clip(x)))
+    r = p["shift_roll"]; k = r - 7.0
+    # stance of the walk's stand (type 0): hip 25, knee -65, ankle 40
+    st = dict(hip=25.2, knee=-65.4, ankle=40.2)
+    f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
+    frames = []
+    frames.append(("shift", p["shift_dur"], False, dict(
+        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+        left_hip_pitch=28, right_hip_pitch=28, left_knee_pitch=-70, right_knee_pitch=-70,
+        left_ankle_pitch=42, right_ankle_pitch=42, hip_yaw_pitch=0)))
+    frames.append(("lift", p["lift_dur"], True, dict(
+        left_hip_pitch=45, left_knee_pitch=-100, left_ankle_pitch=50,
+        right_hip_roll=r + p["lean_roll"], right_ankle_roll=-r - p["lean_roll"])))
+    frames.append(("wind_up", p["wind_dur"], True, dict(
+        left_hip_pitch=p["wind_hip"], left_knee_pitch=p["wind_knee"], left_ankle_pitch=p["wind_ankle"],
+        right_hip_pitch=p["support_hip"], right_knee_pitch=p["support_knee"],
+        right_ankle_pitch=-(p["support_hip"] + p["support_knee"]),
+        right_hip_roll=r + p["lean_roll"], right_ankle_roll=-r - p["lean_roll"],
+        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=-90 - p["arm"] * 0.5)))
+    frames.append(("strike", p["strike_dur"], True, dict(
+        left_hip_pitch=p["strike_hip"], left_knee_pitch=p["strike_knee"], left_ankle_pitch=p["strike_ankle"],
+        right_shoulder_pitch=-90 - p["arm"] * 0.5, left_shoulder_pitch=-90 + p["arm"])))
+    frames.append(("follow", p["follow_dur"], True, dict()))
+    frames.append(("recover", p["recover_dur"], True, dict(
+        left_hip_pitch=28, left_knee_pitch=-70, left_ankle_pitch=42,
+        right_hip_pitch=28, right_knee_pitch=-70, right_ankle_pitch=42, right_hip_roll=r, right_ankle_roll=-r,
+        shoulder_pitch=-90)))
+    frames.append(("shift_back", 0.35, False, dict(
+        left_hip_roll=-3.6, right_hip_roll=3.7, left_ankle_roll=3.6, right_ankle_roll=-3.7,
+        hip_pitch=st["hip"], knee_pitch=st["knee"], ankle_pitch=st["ankle"])))
+    out = [header.rstrip("\n"), 'name = "kick_long"',
+           'description = "long keyframe kick with the left foot (mirrored for the right)"',
+           'interpolation = "smooth"', ""]
+    out.append("[[abort]]\nwhen = \"tilt_above\"\nvalue = 45.0\n")
+    for name, d, sat, j in frames:
+        out.append(f"[[frame]]\nname = \"{name}\"\nduration = {d:.3f}")
+        if sat: out.append("saturate = true")
+        out.append(f"joints = {f(j)}\n")
+    return "\n".join(out)
+
+if __name__ == "__main__":
+    x = json.loads(sys.argv[1]) if len(sys.argv) > 1 else X0
+    sys.stdout.write(toml(x))
