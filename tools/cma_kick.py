@@ -6,7 +6,7 @@ long_rel_desired_pos_y in params/kick.toml); it becomes a data folder
 (links to the worktree's files, its own motions/kick_long.toml and
 params/kick.toml) and is scored by N kicks:
 
-  fitness = mean travel - FALL_PENALTY * falls / N - 0.05 * median |direction error|
+  fitness = mean travel - FALL_PENALTY (3 m) * falls / N - 0.05 * median |direction error|
 
   tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
 
@@ -19,9 +19,9 @@ import cma
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import kick_long_gen as gen
 
-FALL_PENALTY = 4.0
+FALL_PENALTY = 3.0
 BALL = ["long_dist_to_ball", "long_rel_desired_pos_y"]
-BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [-0.05, -0.06], [0.2, 0.06]
+BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [-0.1, -0.06], [0.2, 0.06]
 
 
 def make_data(root, folder, x):

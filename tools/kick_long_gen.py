@@ -22,28 +22,27 @@ def toml(x, header=""):
     st = dict(hip=25.2, knee=-65.4, ankle=40.2)
     f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
     frames = []
-    frames.append(("shift", p["shift_dur"], False, dict(
+    sh, sk = p["support_hip"], p["support_knee"]
+    sa = -(sh + sk)
+    # double support: weight over the right foot, both legs to the support
+    # leg's angles (slow, or the stretch throws the body up)
+    frames.append(("shift", p["shift_dur"], True, dict(
         left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        left_hip_pitch=28, right_hip_pitch=28, left_knee_pitch=-70, right_knee_pitch=-70,
-        left_ankle_pitch=42, right_ankle_pitch=42, hip_yaw_pitch=0)))
+        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0)))
     frames.append(("lift", p["lift_dur"], True, dict(
-        left_hip_pitch=45, left_knee_pitch=-100, left_ankle_pitch=50,
+        left_hip_pitch=sh + 20, left_knee_pitch=sk - 50, left_ankle_pitch=sa + 30,
         right_hip_roll=r + p["lean_roll"], right_ankle_roll=-r - p["lean_roll"])))
     frames.append(("wind_up", p["wind_dur"], True, dict(
         left_hip_pitch=p["wind_hip"], left_knee_pitch=p["wind_knee"], left_ankle_pitch=p["wind_ankle"],
-        right_hip_pitch=p["support_hip"], right_knee_pitch=p["support_knee"],
-        right_ankle_pitch=-(p["support_hip"] + p["support_knee"]),
-        right_hip_roll=r + p["lean_roll"], right_ankle_roll=-r - p["lean_roll"],
         right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=-90 - p["arm"] * 0.5)))
     frames.append(("strike", p["strike_dur"], True, dict(
         left_hip_pitch=p["strike_hip"], left_knee_pitch=p["strike_knee"], left_ankle_pitch=p["strike_ankle"],
         right_shoulder_pitch=-90 - p["arm"] * 0.5, left_shoulder_pitch=-90 + p["arm"])))
     frames.append(("follow", p["follow_dur"], True, dict()))
     frames.append(("recover", p["recover_dur"], True, dict(
-        left_hip_pitch=28, left_knee_pitch=-70, left_ankle_pitch=42,
-        right_hip_pitch=28, right_knee_pitch=-70, right_ankle_pitch=42, right_hip_roll=r, right_ankle_roll=-r,
-        shoulder_pitch=-90)))
-    frames.append(("shift_back", 0.35, False, dict(
+        left_hip_pitch=sh, left_knee_pitch=sk, left_ankle_pitch=sa,
+        right_hip_roll=r, right_ankle_roll=-r, shoulder_pitch=-90)))
+    frames.append(("shift_back", 0.4, True, dict(
         left_hip_roll=-3.6, right_hip_roll=3.7, left_ankle_roll=3.6, right_ankle_roll=-3.7,
         hip_pitch=st["hip"], knee_pitch=st["knee"], ankle_pitch=st["ankle"])))
     out = [header.rstrip("\n"), 'name = "kick_long"',

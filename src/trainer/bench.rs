@@ -171,6 +171,11 @@ pub trait RobotTrack {
     /// The trial's row, in the order of [`RobotBench::columns`] (the runner
     /// appends `wall_s`).
     fn values(&self) -> Vec<f64>;
+    /// Play left PlayOn after it had begun (a ball out, a goal); `true`
+    /// ends the trial. Default: wait for play to go on again.
+    fn play_stopped(&mut self, _s: &Snapshot) -> bool {
+        false
+    }
 }
 
 /// A single-robot bench: its trial logic, for [`run_robot_bench`].
@@ -244,11 +249,16 @@ async fn robot_attempt<B: RobotBench>(
     let start = bench.start(index, w.monitor().last());
     w.monitor().send(&start)?;
     let mut track = bench.track(index);
+    let mut playing = false;
     loop {
         let s = w.monitor().next().await?;
         if s.play_mode != Some(PlayMode::PlayOn) {
+            if playing && track.play_stopped(&s) {
+                break;
+            }
             continue;
         }
+        playing = true;
         let Some(robot) = s.agent(spec.side, spec.unum) else {
             return Err(TrialError::Failed {
                 server: w.id,

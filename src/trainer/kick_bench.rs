@@ -3,33 +3,35 @@
 //! the ball; long kick mean travel >= 12 m, pass of 5 m median distance
 //! error <= 0.75 m, direction median <= 5 deg, at most 1 fall in 20).
 //!
-//! Each trial fields a fresh player with [`Order::Kick`]; in
-//! BeforeKickOff the trainer moves it `--behind` metres behind the ball,
-//! facing +x (the walking direction), and the ball to its start; at PlayOn
-//! the player approaches and kicks. The ball starts 9 m back from the
+//! A bench on the shared single-robot runner ([`run_robot_bench`]): each
+//! trial fields a fresh player with [`Order::Kick`]; once it has settled
+//! the trainer moves it `--behind` metres behind the ball, facing +x (the
+//! walking direction), places the ball and sets PlayOn; the player
+//! approaches and kicks. The ball starts 9 m back from the
 //! field centre along the kick direction, so a 20 m kick in any direction
 //! stays on the field. Everything is measured from the monitor's ground
 //! truth ([`KickTrack`]): contact is the first ball motion over
 //! [`CONTACT_MOVE`] from its start; the ball rests once it moved less than
-//! [`REST_SPEED`] for [`REST_HOLD`]; travel is rest point to start; the
+//! [`REST_SPEED`] for [`REST_HOLD`] (a ball nudged less than
+//! [`DIRECTION_MIN_TRAVEL`] in the approach is waited on until the
+//! timeout: the kick may still come); travel is rest point to start; the
 //! direction error is its bearing against the order's (counted only past
 //! [`DIRECTION_MIN_TRAVEL`]); a fall is the torso under
 //! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial.
 
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 use clap::Args;
-use futures_util::future::LocalBoxFuture;
 use tracing::error;
 
-use super::bench::{bench_player, bench_servers, run_bench_attempts, BenchReport};
-use super::cli::{progress, runtime, CommonArgs};
-use super::monitor::{AgentPose, PlayMode, TrainerCommand};
-use super::players::{BrainFactory, PlayerData, PlayerSpec};
-use super::trial::{TrialError, Worker};
-use crate::protocol::RobotType;
+use super::bench::{
+    load_player_data, run_robot_bench, BenchReport, BenchRow, BenchRun, RobotBench, RobotTrack,
+};
+use super::cli::CommonArgs;
+use super::monitor::{AgentPose, PlayMode, Snapshot, TrainerCommand};
+use super::players::{BrainFactory, PlayerSpec};
+use crate::protocol::{RobotType, Side};
 use crate::skills::kick::{KickKind, KickOrder, KickParameterSet, LongKickMotion};
 use crate::strategy::Order;
 
@@ -72,8 +74,8 @@ pub struct KickArgs {
     pub common: CommonArgs,
 }
 
-/// The kick bench's columns.
-pub const KICK_COLUMNS: [&str; 8] = [
+/// The kick bench's columns (the runner appends `wall_s`).
+pub const KICK_COLUMNS: [&str; 7] = [
     "travel_m",
     "dir_err_deg",
     "dist_err_m",
@@ -81,13 +83,17 @@ pub const KICK_COLUMNS: [&str; 8] = [
     "fell",
     "max_ball_z_m",
     "roll_s",
-    "wall_s",
 ];
 
 /// One kick trial, measured from monitor samples (global frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KickTrack {
     start: [f64; 2],
+    /// The order's direction (rad, global), a pass's distance, and how
+    /// long to wait for the contact (game s): for the trial's row.
+    direction: f64,
+    wanted: Option<f64>,
+    timeout: f64,
     t0: Option<f64>,
     last: Option<(f64, [f64; 2])>,
     still_since: Option<f64>,
@@ -102,9 +108,12 @@ pub struct KickTrack {
 }
 
 impl KickTrack {
-    pub fn new(start: [f64; 2]) -> KickTrack {
+    pub fn new(start: [f64; 2], direction: f64, wanted: Option<f64>, timeout: f64) -> KickTrack {
         KickTrack {
             start,
+            direction,
+            wanted,
+            timeout,
             t0: None,
             last: None,
             still_since: None,
@@ -118,7 +127,8 @@ impl KickTrack {
 
     /// Takes one sample: game time, ball centre, torso height. Returns
     /// whether the trial is over (the ball at rest, or a time limit).
-    pub fn add(&mut self, time: f64, ball: [f64; 3], torso_z: f64, timeout: f64) -> bool {
+    pub fn sample(&mut self, time: f64, ball: [f64; 3], torso_z: f64) -> bool {
+        let timeout = self.timeout;
         let t0 = *self.t0.get_or_insert(time);
         self.fell |= torso_z < AgentPose::FALLEN_HEIGHT;
         let xy = [ball[0], ball[1]];
@@ -140,9 +150,12 @@ impl KickTrack {
             _ => f64::INFINITY,
         };
         self.last = Some((time, xy));
+        // a ball nudged in the approach (under DIRECTION_MIN_TRAVEL) is
+        // not the kick: wait for the kick until the timeout
+        let kicked = moved >= DIRECTION_MIN_TRAVEL || time - t0 > timeout;
         if speed < REST_SPEED {
             let since = *self.still_since.get_or_insert(time);
-            if time - since >= REST_HOLD - 1e-9 {
+            if kicked && time - since >= REST_HOLD - 1e-9 {
                 self.rest = Some(xy);
                 self.roll = Some(since - t0 - contact);
                 return true;
@@ -183,14 +196,34 @@ impl KickTrack {
             - std::f64::consts::PI;
         Some(e.to_degrees())
     }
+}
 
-    /// The row of [`KICK_COLUMNS`] (without the wall time); `wanted`: a
-    /// pass's distance.
-    pub fn row(&self, direction: f64, wanted: Option<f64>) -> Vec<f64> {
+impl RobotTrack for KickTrack {
+    fn add(&mut self, s: &Snapshot, robot: &AgentPose) -> bool {
+        let Some(ball) = s.ball else {
+            return false;
+        };
+        tracing::debug!(
+            time = s.time,
+            torso = ?[robot.position.x, robot.position.y, robot.position.z],
+            up = ?[robot.up.x, robot.up.y],
+            ball = ?[ball.x, ball.y, ball.z],
+            "kick bench"
+        );
+        self.sample(s.time, [ball.x, ball.y, ball.z], robot.position.z)
+    }
+
+    fn play_stopped(&mut self, _s: &Snapshot) -> bool {
+        self.play_ended();
+        true
+    }
+
+    /// The row of [`KICK_COLUMNS`].
+    fn values(&self) -> Vec<f64> {
         vec![
             self.travel(),
-            self.direction_error(direction).unwrap_or(f64::NAN),
-            wanted.map_or(f64::NAN, |w| self.travel() - w),
+            self.direction_error(self.direction).unwrap_or(f64::NAN),
+            self.wanted.map_or(f64::NAN, |w| self.travel() - w),
             self.contact.unwrap_or(f64::NAN),
             f64::from(u8::from(self.fell)),
             self.max_ball_z,
@@ -223,101 +256,125 @@ pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
     })
 }
 
-/// Settle updates after the move, before PlayOn (0.04 s each).
-const SETTLE_UPDATES: u32 = 25;
-
-async fn kick_attempt(
-    w: &mut Worker,
-    spec: &PlayerSpec,
-    brains: &BrainFactory,
-    a: &KickArgs,
-) -> Result<Vec<f64>, TrialError> {
-    let started = Instant::now();
-    let players = w
-        .prepare(
-            std::slice::from_ref(spec),
-            brains,
-            Duration::from_secs(20),
-            25,
-        )
-        .await?;
-    let direction = a.kick.direction;
-    let start = ball_start(direction);
-    let z = w
-        .monitor()
-        .last()
-        .and_then(|s| s.agent(spec.side, spec.unum))
-        .map_or(0.37, |p| p.position.z + 0.005);
-    let place = [
-        TrainerCommand::MoveAgent {
-            side: spec.side,
-            unum: spec.unum,
-            pos: [start[0] - a.behind, start[1], z],
-            yaw_deg: Some(-90.0),
-        },
-        TrainerCommand::Ball {
-            pos: [start[0], start[1], BALL_Z],
-            vel: Some([0.0; 3]),
-        },
-    ];
-    w.monitor().send(&place)?;
-    for _ in 0..SETTLE_UPDATES {
-        w.monitor().next().await?;
-    }
-    w.monitor().send(&[
-        TrainerCommand::Ball {
-            pos: [start[0], start[1], BALL_Z],
-            vel: Some([0.0; 3]),
-        },
-        TrainerCommand::PlayMode(PlayMode::PlayOn),
-    ])?;
-    let mut track = KickTrack::new(start);
-    let mut playing = false;
-    loop {
-        let s = w.monitor().next().await?;
-        if s.play_mode != Some(PlayMode::PlayOn) {
-            if playing {
-                track.play_ended();
-                break;
-            }
-            continue;
-        }
-        playing = true;
-        let Some(p) = s.agent(spec.side, spec.unum) else {
-            return Err(TrialError::Failed {
-                server: w.id,
-                message: "the robot left the field".into(),
-            });
-        };
-        let Some(ball) = s.ball else { continue };
-        tracing::debug!(
-            time = s.time,
-            torso = ?[p.position.x, p.position.y, p.position.z],
-            tilt_deg = p.up.z.clamp(-1.0, 1.0).acos().to_degrees(),
-            ball = ?[ball.x, ball.y, ball.z],
-            "kick bench"
-        );
-        if track.add(s.time, [ball.x, ball.y, ball.z], p.position.z, a.timeout) {
-            break;
-        }
-    }
-    w.keep(players);
-    let wanted = match a.kick.kind {
-        KickKind::Pass { distance } => Some(distance),
-        KickKind::Long => None,
-    };
-    let mut row = track.row(direction, wanted);
-    row.push(started.elapsed().as_secs_f64());
-    Ok(row)
+/// `nao3d bench kick` on the shared runner.
+pub struct KickBench {
+    pub robot_type: u8,
+    pub order: KickOrder,
+    pub behind: f64,
+    pub timeout: f64,
+    pub trials: usize,
 }
+
+impl KickBench {
+    fn wanted(&self) -> Option<f64> {
+        match self.order.kind {
+            KickKind::Pass { distance } => Some(distance),
+            KickKind::Long => None,
+        }
+    }
+}
+
+impl RobotBench for KickBench {
+    type Track = KickTrack;
+
+    fn name(&self) -> &str {
+        "kick"
+    }
+
+    fn columns(&self) -> Vec<&'static str> {
+        KICK_COLUMNS.to_vec()
+    }
+
+    fn settings(&self, rows: &[BenchRow]) -> serde_json::Value {
+        let col = |c: usize| rows.iter().filter_map(move |r| r.values.get(c).copied());
+        let kick = match self.order.kind {
+            KickKind::Long => "long".to_owned(),
+            KickKind::Pass { distance } => format!("pass:{distance}"),
+        };
+        let n = rows.len().max(1) as f64;
+        serde_json::json!({
+            "type": self.robot_type,
+            "kick": kick,
+            "direction_deg": self.order.direction.to_degrees(),
+            "behind_m": self.behind,
+            "trials": self.trials,
+            "mean_travel_m": col(0).sum::<f64>() / n,
+            "median_travel_m": median(col(0)),
+            "median_abs_dir_err_deg": median(col(1).map(f64::abs)),
+            "median_abs_dist_err_m": median(col(2).map(f64::abs)),
+            "median_contact_s": median(col(3)),
+            "falls": col(4).sum::<f64>(),
+        })
+    }
+
+    fn settle_updates(&self) -> u32 {
+        25
+    }
+
+    /// The robot behind the ball facing +x (the server's yaw -90), a hair
+    /// above its settled height; the ball still at its start; play on.
+    fn start(&self, _index: usize, last: Option<&Snapshot>) -> Vec<TrainerCommand> {
+        let start = ball_start(self.order.direction);
+        let z = last
+            .and_then(|s| s.agent(Side::Left, BENCH_UNUM))
+            .map_or(0.37, |p| p.position.z + 0.005);
+        vec![
+            TrainerCommand::MoveAgent {
+                side: Side::Left,
+                unum: BENCH_UNUM,
+                pos: [start[0] - self.behind, start[1], z],
+                yaw_deg: Some(-90.0),
+            },
+            TrainerCommand::Ball {
+                pos: [start[0], start[1], BALL_Z],
+                vel: Some([0.0; 3]),
+            },
+            TrainerCommand::PlayMode(PlayMode::PlayOn),
+        ]
+    }
+
+    fn track(&self, _index: usize) -> KickTrack {
+        KickTrack::new(
+            ball_start(self.order.direction),
+            self.order.direction,
+            self.wanted(),
+            self.timeout,
+        )
+    }
+
+    fn footer(&self, report: &BenchReport) -> Option<String> {
+        let s = &report.settings;
+        let f = |k: &str| s[k].as_f64().map_or("-".to_owned(), |v| format!("{v:.2}"));
+        Some(format!(
+            "type {} {}: mean travel {} m, median {} m, median |direction error| {} deg, \
+             median |distance error| {} m, median contact {} s, falls {}",
+            self.robot_type,
+            s["kick"].as_str().unwrap_or("?"),
+            f("mean_travel_m"),
+            f("median_travel_m"),
+            f("median_abs_dir_err_deg"),
+            f("median_abs_dist_err_m"),
+            f("median_contact_s"),
+            f("falls"),
+        ))
+    }
+}
+
+/// The bench robot's unum ([`super::bench::bench_player`]).
+const BENCH_UNUM: u8 = 2;
 
 /// The brains of a kick bench: the data folder's players with its kick
 /// parameters and long-kick motion, ordered to kick.
-fn kick_brains(a: &KickArgs) -> Result<BrainFactory, String> {
-    let mut data = PlayerData::load(&a.common.data).map_err(|e| e.to_string())?;
+fn kick_brains(a: &KickArgs) -> Result<BrainFactory, ExitCode> {
+    let mut data = load_player_data(&a.common)?;
+    let bad = |e: String| {
+        error!("{e}");
+        ExitCode::from(2)
+    };
     let kick = KickParameterSet::load(&a.common.data.join("params/kick.toml"))
-        .map_err(|e| e.to_string())?;
-    let long = LongKickMotion::load(&a.common.data.join("motions")).map_err(|e| e.join("\n"))?;
+        .map_err(|e| bad(e.to_string()))?;
+    let long =
+        LongKickMotion::load(&a.common.data.join("motions")).map_err(|e| bad(e.join("\n")))?;
     data.order = Some(Order::Kick(a.kick));
     let walk = data.walk.clone();
     let base = data.brains();
@@ -338,60 +395,22 @@ pub fn run_kick(a: KickArgs) -> ExitCode {
     }
     let brains = match kick_brains(&a) {
         Ok(b) => b,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
-    let Some(rt) = runtime() else {
-        return ExitCode::FAILURE;
+    let bench = KickBench {
+        robot_type: a.robot_type,
+        order: a.kick,
+        behind: a.behind,
+        timeout: a.timeout,
+        trials: a.trials,
     };
-    let spec = bench_player(robot_type);
-    let settings = bench_servers(&a.common);
-    let bar = progress(a.trials, "kick");
-    let attempt = |mut w: Worker,
-                   _index: usize|
-     -> LocalBoxFuture<'_, (Worker, Result<Vec<f64>, TrialError>)> {
-        let (spec, brains, a) = (&spec, &brains, &a);
-        Box::pin(async move {
-            let r = kick_attempt(&mut w, spec, brains, a).await;
-            (w, r)
-        })
+    let run = BenchRun {
+        robot_type,
+        trials: a.trials,
+        servers: a.servers,
+        common: &a.common,
     };
-    let run = rt.block_on(run_bench_attempts(
-        &settings, a.trials, a.servers, &bar, &attempt,
-    ));
-    bar.finish_and_clear();
-    let (rows, servers, wall) = match run {
-        Ok(r) => r,
-        Err(e) => {
-            error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let col = |c: usize| rows.iter().filter_map(move |r| r.values.get(c).copied());
-    let kick = match a.kick.kind {
-        KickKind::Long => "long".to_owned(),
-        KickKind::Pass { distance } => format!("pass:{distance}"),
-    };
-    let outcome = serde_json::json!({
-        "type": a.robot_type,
-        "kick": kick,
-        "direction_deg": a.kick.direction.to_degrees(),
-        "behind_m": a.behind,
-        "trials": a.trials,
-        "median_travel_m": median(col(0)),
-        "median_abs_dir_err_deg": median(col(1).map(f64::abs)),
-        "median_abs_dist_err_m": median(col(2).map(f64::abs)),
-        "median_contact_s": median(col(3)),
-        "falls": col(4).sum::<f64>(),
-    });
-    let report = BenchReport::new("kick", outcome, &KICK_COLUMNS, rows, servers, wall);
-    let out = std::io::stdout();
-    if report.write(&mut out.lock(), a.common.json).is_err() {
-        return ExitCode::FAILURE;
-    }
-    ExitCode::SUCCESS
+    run_robot_bench(&bench, &run, &brains)
 }
 
 #[cfg(test)]
@@ -401,12 +420,12 @@ mod tests {
     /// Feeds the ball along `path` (time, x, y, z) with the torso at `z`.
     fn feed(t: &mut KickTrack, path: &[(f64, f64, f64, f64)], torso_z: f64) -> bool {
         path.iter()
-            .any(|&(time, x, y, z)| t.add(time, [x, y, z], torso_z, 20.0))
+            .any(|&(time, x, y, z)| t.sample(time, [x, y, z], torso_z))
     }
 
     #[test]
     fn measures_contact_travel_direction_and_rest() {
-        let mut t = KickTrack::new([-9.0, 0.0]);
+        let mut t = KickTrack::new([-9.0, 0.0], 0.0, Some(4.0), 20.0);
         let mut path = vec![];
         // 2 s still, then 5 m along +x with a small drift left, then still
         for k in 0..50 {
@@ -437,18 +456,18 @@ mod tests {
             "{:?}",
             t.roll
         );
-        let row = t.row(0.0, Some(4.0));
-        assert_eq!(row.len(), KICK_COLUMNS.len() - 1);
+        let row = t.values();
+        assert_eq!(row.len(), KICK_COLUMNS.len());
         assert!((row[2] - (t.travel() - 4.0)).abs() < 1e-12);
     }
 
     #[test]
     fn no_contact_times_out_and_a_fall_counts() {
-        let mut t = KickTrack::new([0.0, 0.0]);
+        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 5.0);
         let mut done = false;
         let mut time = 0.0;
         while !done && time < 30.0 {
-            done = t.add(time, [0.0, 0.0, BALL_Z], 0.1, 5.0);
+            done = t.sample(time, [0.0, 0.0, BALL_Z], 0.1);
             time += 0.04;
         }
         assert!(done && time < 5.2);
@@ -456,15 +475,40 @@ mod tests {
         assert_eq!(t.contact, None);
         assert_eq!(t.travel(), 0.0);
         assert_eq!(t.direction_error(0.0), None);
-        assert!(t.row(0.0, None)[3].is_nan());
+        assert!(t.values()[3].is_nan());
+    }
+
+    #[test]
+    fn a_nudge_in_the_approach_waits_for_the_kick() {
+        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 10.0);
+        let mut time = 0.0;
+        let mut step = |t: &mut KickTrack, x: f64| {
+            time += 0.04;
+            t.sample(time, [x, 0.0, BALL_Z], 0.36)
+        };
+        assert!(!step(&mut t, 0.0));
+        assert!(!step(&mut t, 0.05)); // nudged 5 cm
+        for _ in 0..50 {
+            assert!(!step(&mut t, 0.05), "a nudge is not the kick");
+        }
+        for k in 1..=20 {
+            assert!(!step(&mut t, 0.05 + 0.1 * f64::from(k)));
+        }
+        let mut done = false;
+        for _ in 0..30 {
+            done |= step(&mut t, 2.05);
+        }
+        assert!(done);
+        assert!((t.travel() - 2.05).abs() < 1e-9);
+        assert!((t.contact.unwrap() - 0.04).abs() < 1e-9);
     }
 
     #[test]
     fn a_ball_out_of_play_rests_where_it_was_last_seen() {
-        let mut t = KickTrack::new([0.0, 0.0]);
-        t.add(0.0, [0.0, 0.0, BALL_Z], 0.36, 20.0);
-        t.add(0.04, [0.5, 0.0, BALL_Z], 0.36, 20.0);
-        t.add(0.08, [1.0, 1.0, BALL_Z], 0.36, 20.0);
+        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
+        t.sample(0.0, [0.0, 0.0, BALL_Z], 0.36);
+        t.sample(0.04, [0.5, 0.0, BALL_Z], 0.36);
+        t.sample(0.08, [1.0, 1.0, BALL_Z], 0.36);
         t.play_ended();
         assert!((t.travel() - 2f64.sqrt()).abs() < 1e-12);
         assert!((t.direction_error(0.0).unwrap() - 45.0).abs() < 1e-9);

@@ -130,6 +130,9 @@ pub fn approach(
     let far = err.norm() > 0.25;
     let gain = p.approach_gain;
     let speed = p.approach_speed;
+    if turn_needed.abs() > p.orbit_above_deg.to_radians() && ball.norm() < p.orbit_radius + 0.25 {
+        return orbit(p, ball, turn_needed);
+    }
     let (mut fwd, mut left) = (gain * err.x, gain * err.y);
     let n = (fwd * fwd + left * left).sqrt();
     if n > speed {
@@ -151,6 +154,29 @@ pub fn approach(
     })
 }
 
+/// A wide turn near the ball: walk around it on a circle of
+/// `orbit_radius`, facing it, the way that shrinks the turn still needed.
+/// Live, going straight for the turned pose pushed the ball (the line to it
+/// passes the ball) and circling at the pose's own distance fell
+/// (docs/BENCHMARKS.md, issue 7).
+fn orbit(p: &KickParameters, ball: Vector2<f64>, turn_needed: f64) -> ApproachStep {
+    let r = -ball;
+    let dist = r.norm().max(1e-6);
+    let u = r / dist;
+    let tangent = Vector2::new(-u.y, u.x) * turn_needed.signum();
+    let mut v = tangent * p.approach_speed + u * (p.orbit_radius - dist) * p.approach_gain;
+    if v.norm() > p.approach_speed {
+        v *= p.approach_speed / v.norm();
+    }
+    let max_turn = p.approach_turn_deg.to_radians();
+    let turn = (p.approach_gain * 1.5 * ball.y.atan2(ball.x)).clamp(-max_turn, max_turn);
+    ApproachStep::Walk(WalkCommand {
+        forward: v.x,
+        left: v.y,
+        turn,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,6 +192,7 @@ mod tests {
             foot_separation: 0.1,
             torso_height: 0.36,
             torso_x: -0.03,
+            lean: 0.0,
         };
         (p, t, s)
     }
@@ -205,6 +232,35 @@ mod tests {
             panic!("a 90 deg kick needs a turn")
         };
         assert!(c.turn > 0.0, "{c:?}");
+    }
+
+    /// A 90 deg kick with the ball just ahead: the robot walks around the
+    /// ball (sideways, the side that shrinks the turn, keeping its
+    /// distance) and turns to keep facing it.
+    #[test]
+    fn a_wide_turn_near_the_ball_orbits_it() {
+        let (p, t, s) = setup();
+        let ball = Vector2::new(p.orbit_radius, 0.0);
+        for sign in [1.0, -1.0] {
+            let ApproachStep::Walk(c) =
+                approach(&p, &t, &s, ball, sign * std::f64::consts::FRAC_PI_2)
+            else {
+                panic!("no kick before the turn")
+            };
+            assert!(c.left * sign < -0.05, "{c:?}");
+            assert!(c.forward.abs() < 0.05 && c.turn.abs() < 1e-9, "{c:?}");
+            // off to the left of the ball: turn left to face it
+            let ApproachStep::Walk(c) = approach(&p, &t, &s, Vector2::new(0.2, 0.1), sign * 1.5)
+            else {
+                panic!("no kick before the turn")
+            };
+            assert!(c.turn > 0.0, "{c:?}");
+        }
+        // a small turn goes for the pose directly
+        let ApproachStep::Walk(c) = approach(&p, &t, &s, Vector2::new(0.6, 0.0), 0.3) else {
+            panic!()
+        };
+        assert!(c.forward > 0.1, "{c:?}");
     }
 
     #[test]

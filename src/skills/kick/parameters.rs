@@ -68,6 +68,10 @@ pub struct KickParameters {
     pub approach_speed: f64,
     pub approach_turn_deg: f64,
     pub approach_gain: f64,
+    /// Turns wider than this near the ball walk around it, deg, on a
+    /// circle of this radius (torso centre to ball), m.
+    pub orbit_above_deg: f64,
+    pub orbit_radius: f64,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -266,7 +270,11 @@ impl KickParameters {
             self.approach_speed,
             self.approach_turn_deg,
             self.approach_gain,
+            self.orbit_above_deg,
         ];
+        if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
+            return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
+        }
         if rest.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());
         }

@@ -54,6 +54,10 @@ pub struct Stance {
     pub torso_height: f64,
     /// Torso centre ahead of the soles' middle, m.
     pub torso_x: f64,
+    /// The walk stand's torso lean back, rad (its `torso_pitch_deg`, sign
+    /// flipped): the kick starts and ends in it. Its own leans are
+    /// absolute, as tuned live.
+    pub lean: f64,
 }
 
 /// One kick's plan.
@@ -61,6 +65,8 @@ pub struct Stance {
 pub struct KickPath {
     /// +1 if the left foot kicks (support on the right), -1 otherwise.
     pub sign: f64,
+    /// The stance's torso lean back, rad.
+    pub start_lean: f64,
     pub start_torso: Vector3<f64>,
     pub start_foot: Vector3<f64>,
     pub keys: Vec<Key>,
@@ -204,12 +210,13 @@ impl KickPath {
                 p.shift_back_duration,
                 start_torso,
                 rest,
-                0.0,
+                stance.lean,
                 false,
             ),
         ];
         KickPath {
             sign,
+            start_lean: stance.lean,
             start_torso,
             start_foot: rest,
             keys,
@@ -256,7 +263,7 @@ impl KickPath {
     /// The path at `t` seconds after the start; `None` past its end.
     pub fn sample(&self, t: f64) -> Option<PathSample> {
         let mut start = 0.0;
-        let (mut torso, mut foot, mut lean) = (self.start_torso, self.start_foot, 0.0);
+        let (mut torso, mut foot, mut lean) = (self.start_torso, self.start_foot, self.start_lean);
         for k in &self.keys {
             if t < start + k.duration {
                 let f = ((t - start) / k.duration).clamp(0.0, 1.0);
@@ -286,6 +293,7 @@ mod tests {
             foot_separation: 0.1,
             torso_height: 0.36,
             torso_x: 0.03,
+            lean: 0.0,
         }
     }
 

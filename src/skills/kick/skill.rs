@@ -75,6 +75,7 @@ impl KickSkill {
                 foot_separation: walk.foot_separation,
                 torso_height: walk.torso_height,
                 torso_x: walk.torso_offset_x,
+                lean: -walk.torso_pitch_deg.to_radians(),
             },
             geometry: LegGeometry::for_type(robot_type),
             upper,
