@@ -21,7 +21,7 @@ import kick_long_gen as gen
 
 FALL_PENALTY = 3.0
 BALL = ["long_dist_to_ball", "long_rel_desired_pos_y"]
-BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [-0.1, -0.06], [0.2, 0.06]
+BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [0.0, -0.06], [0.2, 0.06]
 
 
 def make_data(root, folder, x):

@@ -150,6 +150,11 @@ impl KickBehaviour {
             angular_speed: world.body.gyro.norm(),
         };
         let s = player.step(CYCLE, &body);
+        tracing::debug!(
+            progress = ?s.progress,
+            ball = ?world.ball.relative.map(|b| [b.x, b.y, b.z]),
+            "keyframe kick"
+        );
         match s.progress {
             Progress::Running { .. } => Some((s.targets, s.speeds)),
             Progress::Finished | Progress::Aborted { .. } => {

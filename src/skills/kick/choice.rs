@@ -28,10 +28,12 @@ pub fn expected(p: &KickParameters, kind: KickKind) -> KickExpectation {
     }
 }
 
-/// The kick for a ball that should travel `distance` m: a pass when the
-/// pass reaches it, else the long kick.
+/// The kick for a ball that should travel `distance` m: a pass when a pass
+/// (the IK kick's table or the keyframe kick's) reaches it, else the long
+/// kick.
 pub fn kick_for(p: &KickParameters, distance: f64) -> KickKind {
-    let reach = p.pass_table.last().map_or(0.0, |l| l[0]);
+    let keyframe = p.keyframe_pass_table.last().map_or(0.0, |l| l[0]);
+    let reach = p.ik_pass_reach().max(keyframe);
     if distance <= reach.min(p.long_distance) {
         KickKind::Pass { distance }
     } else {
@@ -56,5 +58,19 @@ mod tests {
         let e = expected(&p, KickKind::Pass { distance: 100.0 });
         assert!(e.distance <= p.long_distance);
         assert_eq!(expected(&p, KickKind::Long).distance, p.long_distance);
+    }
+
+    #[test]
+    fn keyframe_passes_extend_the_pass_reach() {
+        let mut p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        p.pass_table = vec![[0.5, 0.5], [1.0, 1.0]];
+        p.keyframe_pass_table = vec![[1.5, 8.0], [3.0, 2.0]];
+        p.long_distance = 4.0;
+        assert_eq!(kick_for(&p, 2.5), KickKind::Pass { distance: 2.5 });
+        assert_eq!(kick_for(&p, 3.5), KickKind::Long);
+        p.keyframe_pass_table.clear();
+        assert_eq!(kick_for(&p, 2.5), KickKind::Long);
     }
 }

@@ -58,9 +58,10 @@ pub struct KickParameters {
     /// sole's front edge to the ball centre, and its lateral offset, m.
     pub long_dist_to_ball: f64,
     pub long_rel_desired_pos_y: f64,
-    /// Passes beyond the IK pass table's reach: (distance m, strike
-    /// stretch) points for the keyframe kick, piecewise linear; the
-    /// stretch (>= 1) lengthens its strike frames. Empty: no such passes.
+    /// Passes by the keyframe kick: (distance m, strike stretch) points,
+    /// piecewise linear; the stretch (>= 1) lengthens its strike frames.
+    /// Non-empty: every pass is a keyframe kick; empty: passes are IK
+    /// kicks by `pass_table`.
     pub keyframe_pass_table: Vec<[f64; 2]>,
     pub long_distance: f64,
     pub long_spread: f64,
@@ -151,15 +152,11 @@ impl KickParameters {
     }
 
     /// The keyframe kick's strike stretch for a pass of `distance` m, or
-    /// `None` when the IK kick serves it (within its table's reach, or no
-    /// keyframe table): piecewise linear through `keyframe_pass_table`,
-    /// held at its ends.
+    /// `None` when the IK kick serves passes (no keyframe table):
+    /// piecewise linear through `keyframe_pass_table`, held at its ends.
     pub fn keyframe_pass_stretch(&self, distance: f64) -> Option<f64> {
         let t = &self.keyframe_pass_table;
         let first = t.first()?;
-        if distance <= self.ik_pass_reach() {
-            return None;
-        }
         if distance <= first[0] {
             return Some(first[1]);
         }
@@ -247,9 +244,9 @@ impl KickParameters {
         if self
             .keyframe_pass_table
             .iter()
-            .any(|[d, s]| !(d.is_finite() && s.is_finite() && (1.0..=5.0).contains(s)))
+            .any(|[d, s]| !(d.is_finite() && s.is_finite() && (1.0..=40.0).contains(s)))
         {
-            return Err("keyframe_pass_table: finite distances, stretches in [1, 5]".to_owned());
+            return Err("keyframe_pass_table: finite distances, stretches in [1, 40]".to_owned());
         }
         let rest = [
             self.long_dist_to_ball,
@@ -414,13 +411,13 @@ mod tests {
     }
 
     #[test]
-    fn keyframe_passes_start_beyond_the_ik_reach_and_soften_with_distance() {
+    fn keyframe_passes_soften_with_distance_and_take_over_from_the_ik_table() {
         let mut p = KickParameterSet::builtin()
             .for_type(RobotType::ALL[0])
             .clone();
         p.pass_table = vec![[0.5, 0.4], [2.0, 1.0]];
         p.keyframe_pass_table = vec![[3.0, 2.0], [9.0, 1.0]];
-        assert_eq!(p.keyframe_pass_stretch(1.5), None);
+        assert_eq!(p.keyframe_pass_stretch(1.5), Some(2.0));
         assert_eq!(p.keyframe_pass_stretch(2.5), Some(2.0));
         assert!((p.keyframe_pass_stretch(6.0).unwrap() - 1.5).abs() < 1e-12);
         assert_eq!(p.keyframe_pass_stretch(30.0), Some(1.0));
