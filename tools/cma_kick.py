@@ -9,6 +9,7 @@ params/kick.toml) and is scored by N kicks:
   fitness = mean travel - FALL_PENALTY (3 m) * falls / N - 0.05 * median |direction error|
 
   tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
+  tools/cma_kick.py --type 1 --base type0.json --start type0.json ...   # type 1's overrides
 
 Writes --out/log.jsonl (one line a sample) and --out/best.json (the best
 genome so far). Dev tool: it only runs nao3d commands.
@@ -24,7 +25,9 @@ BALL = ["long_dist_to_ball", "long_rel_desired_pos_y"]
 BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [0.0, -0.06], [0.2, 0.06]
 
 
-def make_data(root, folder, x):
+def make_data(root, folder, x, base=None, robot_type=0):
+    """A data folder for genome x; with `base` (the type-0 genome), x is
+    robot_type's override: frame overrides and a [type.N] ball place."""
     os.makedirs(f"{folder}/motions", exist_ok=True)
     os.makedirs(f"{folder}/params", exist_ok=True)
     for d in ("formations", "setplays"):
@@ -36,11 +39,18 @@ def make_data(root, folder, x):
                 os.symlink(f"{root}/{sub}/{f}", f"{folder}/{sub}/{f}")
     n = len(gen.NAMES)
     with open(f"{folder}/motions/kick_long.toml", "w") as fh:
-        fh.write(gen.toml(x[:n]))
+        if base is None:
+            fh.write(gen.toml(x[:n]))
+        else:
+            fh.write(gen.toml(base[:n], "", {robot_type: x[:n]}))
     text = open(f"{root}/params/kick.toml").read()
-    for name, v, lo, hi in zip(BALL, x[n:], BALL_LO, BALL_HI):
-        v = min(max(v, lo), hi)
-        text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
+    ball = [min(max(v, lo), hi) for v, lo, hi in zip(x[n:], BALL_LO, BALL_HI)]
+    if base is None:
+        for name, v in zip(BALL, ball):
+            text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
+    else:
+        text += f"\n[type.{robot_type}]\n" + "".join(
+            f"{name} = {v:.4f}\n" for name, v in zip(BALL, ball))
     with open(f"{folder}/params/kick.toml", "w") as fh:
         fh.write(text)
 
@@ -63,6 +73,7 @@ def main():
     a.add_argument("--popsize", type=int, default=8)
     a.add_argument("--sigma", type=float, default=0.2)
     a.add_argument("--start", help="JSON genome to start from")
+    a.add_argument("--base", help="JSON type-0 genome: optimize --type's overrides over it")
     a.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     a.add_argument("--nao3d", default=None)
     a.add_argument("--out", required=True)
@@ -71,6 +82,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     lo, hi = gen.LO + BALL_LO, gen.HI + BALL_HI
     x0 = json.loads(open(args.start).read()) if args.start else gen.X0 + BALL_X0
+    base = json.loads(open(args.base).read()) if args.base else None
     # search in [0, 1] per coordinate
     to_u = lambda x: [(v - l) / (h - l) for v, l, h in zip(x, lo, hi)]
     to_x = lambda u: [l + min(max(v, 0.0), 1.0) * (h - l) for v, l, h in zip(u, lo, hi)]
@@ -84,7 +96,7 @@ def main():
         for k, u in enumerate(us):
             x = to_x(u)
             folder = f"{args.out}/s{k}"
-            make_data(args.root, folder, x)
+            make_data(args.root, folder, x, base, args.type)
             cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
                    "--trials", str(args.trials), "--json", "--data", folder]
             try:

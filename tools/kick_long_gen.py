@@ -15,7 +15,8 @@ HI = [20, 0.8, 30, -50, 60, 0.5, 60, 100, 0, 50, 0.3, 0.4, -10, 6, 90, 0.8, 0.5]
 def clip(x):
     return [min(max(v, lo), hi) for v, lo, hi in zip(x, LO, HI)]
 
-def toml(x, header=""):
+def frames_of(x):
+    """The motion's frames (name, duration, saturate, joints) for genome x."""
     p = dict(zip(NAMES, clip(x)))
     r = p["shift_roll"]; k = r - 7.0
     # stance of the walk's stand (type 0): hip 25, knee -65, ankle 40
@@ -45,14 +46,29 @@ def toml(x, header=""):
     frames.append(("shift_back", 0.4, True, dict(
         left_hip_roll=-3.6, right_hip_roll=3.7, left_ankle_roll=3.6, right_ankle_roll=-3.7,
         hip_pitch=st["hip"], knee_pitch=st["knee"], ankle_pitch=st["ankle"])))
+    return frames
+
+
+def toml(x, header="", overrides=None):
+    """The motion file for genome x, with per-type genomes as overrides."""
+    f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
+    frames = frames_of(x)
+    per_type = {t: frames_of(xt) for t, xt in (overrides or {}).items()}
     out = [header.rstrip("\n"), 'name = "kick_long"',
            'description = "long keyframe kick with the left foot (mirrored for the right)"',
            'interpolation = "smooth"', ""]
     out.append("[[abort]]\nwhen = \"tilt_above\"\nvalue = 45.0\n")
-    for name, d, sat, j in frames:
+    for i, (name, d, sat, j) in enumerate(frames):
         out.append(f"[[frame]]\nname = \"{name}\"\nduration = {d:.3f}")
         if sat: out.append("saturate = true")
         out.append(f"joints = {f(j)}\n")
+        for t, fr in sorted(per_type.items()):
+            _, dt, _, jt = fr[i]
+            diff = {k: v for k, v in jt.items() if abs(v - j.get(k, 1e9)) > 1e-6}
+            if abs(dt - d) < 1e-6 and not diff:
+                continue
+            out.append(f"  [[frame.override]]\n  types = [{t}]\n  duration = {dt:.3f}")
+            out.append(f"  joints = {f(diff)}\n")
     return "\n".join(out)
 
 if __name__ == "__main__":
