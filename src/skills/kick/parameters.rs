@@ -58,8 +58,9 @@ pub struct KickParameters {
     /// sole's front edge to the ball centre, and its lateral offset, m.
     pub long_dist_to_ball: f64,
     pub long_rel_desired_pos_y: f64,
-    /// Passes by the keyframe kick: (distance m, strike stretch) points,
-    /// piecewise linear; the stretch (>= 1) lengthens its strike frames.
+    /// Passes by the keyframe kick: (distance m, strike stretch) points
+    /// measured live, the nearest one played; the stretch (>= 1)
+    /// lengthens its strike frames.
     /// Non-empty: every pass is a keyframe kick; empty: passes are IK
     /// kicks by `pass_table`.
     pub keyframe_pass_table: Vec<[f64; 2]>,
@@ -152,21 +153,16 @@ impl KickParameters {
     }
 
     /// The keyframe kick's strike stretch for a pass of `distance` m, or
-    /// `None` when the IK kick serves passes (no keyframe table):
-    /// piecewise linear through `keyframe_pass_table`, held at its ends.
+    /// `None` when the IK kick serves passes (no keyframe table): the
+    /// stretch of the table's point nearest in distance. Nearest, not
+    /// interpolated: live, the travel is not smooth in the stretch (type 0:
+    /// 5 -> 3.35 m, 6.4 -> 0.93 m, 7 -> 2.84 m; docs/BENCHMARKS.md), so
+    /// only measured stretches are played.
     pub fn keyframe_pass_stretch(&self, distance: f64) -> Option<f64> {
-        let t = &self.keyframe_pass_table;
-        let first = t.first()?;
-        if distance <= first[0] {
-            return Some(first[1]);
-        }
-        for w in t.windows(2) {
-            let ([d0, s0], [d1, s1]) = (w[0], w[1]);
-            if distance <= d1 {
-                return Some(s0 + (distance - d0) / (d1 - d0) * (s1 - s0));
-            }
-        }
-        t.last().map(|l| l[1])
+        self.keyframe_pass_table
+            .iter()
+            .min_by(|a, b| (a[0] - distance).abs().total_cmp(&(b[0] - distance).abs()))
+            .map(|p| p[1])
     }
 
     /// Checks what the motion relies on.
@@ -411,15 +407,15 @@ mod tests {
     }
 
     #[test]
-    fn keyframe_passes_soften_with_distance_and_take_over_from_the_ik_table() {
+    fn keyframe_passes_play_the_nearest_measured_stretch() {
         let mut p = KickParameterSet::builtin()
             .for_type(RobotType::ALL[0])
             .clone();
         p.pass_table = vec![[0.5, 0.4], [2.0, 1.0]];
         p.keyframe_pass_table = vec![[3.0, 2.0], [9.0, 1.0]];
         assert_eq!(p.keyframe_pass_stretch(1.5), Some(2.0));
-        assert_eq!(p.keyframe_pass_stretch(2.5), Some(2.0));
-        assert!((p.keyframe_pass_stretch(6.0).unwrap() - 1.5).abs() < 1e-12);
+        assert_eq!(p.keyframe_pass_stretch(5.9), Some(2.0));
+        assert_eq!(p.keyframe_pass_stretch(6.1), Some(1.0));
         assert_eq!(p.keyframe_pass_stretch(30.0), Some(1.0));
         p.validate().unwrap();
         p.keyframe_pass_table = vec![[3.0, 1.0], [9.0, 2.0]];
