@@ -124,6 +124,7 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         a.declaration.as_deref(),
         DEFAULT_DECLARATION,
         &a.definition,
+        &a.common.data,
         &a.team,
         a.opponent.as_deref(),
     )?;
@@ -163,7 +164,7 @@ fn run_kickoff(a: KickoffArgs) -> ExitCode {
     let Some(rt) = runtime() else {
         return ExitCode::FAILURE;
     };
-    let brains = data.brains();
+    let brains = spec.brains(data);
     let bar = progress(a.trials, "kick-off");
     let on_result = |r: &TrialResult| {
         bar.inc(1);
@@ -214,6 +215,7 @@ fn write_json(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::i
     };
     let doc = serde_json::json!({
         "name": run.name,
+        "setplay": run.setplay,
         "servers": run.servers,
         "wall_seconds": run.wall_seconds,
         "startup_seconds": run.startup_seconds,
@@ -233,6 +235,17 @@ fn write_table(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::
         run.trials.len(),
         run.servers
     )?;
+    match &run.setplay {
+        Some(sp) => {
+            let values: Vec<String> = sp
+                .values
+                .iter()
+                .map(|(n, v)| format!("{n}={v:?}"))
+                .collect();
+            writeln!(out, "setplay {} played with {}", sp.path, values.join(" "))?;
+        }
+        None => writeln!(out, "no setplay (the declaration has no parameters)")?,
+    }
     writeln!(
         out,
         "{:>5} {:>3} {:>9} {:>9} {:>7} {:>6} {:>7} {:<24} {:>5}",
@@ -272,3 +285,43 @@ fn write_table(out: &mut impl Write, run: &TrialRun, summary: &Summary) -> std::
 pub use bench::{run_bench, BenchArgs};
 pub use monitor_cmd::{run_monitor, MonitorArgs};
 pub use referee::{run_referee, RefereeArgs};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(subcommand)]
+        what: TrialKind,
+    }
+
+    #[test]
+    fn both_trials_take_the_issues_flags() {
+        let flags = [
+            "--definition",
+            "d.xml",
+            "--trials",
+            "7",
+            "--servers",
+            "2",
+            "--json",
+            "--plot",
+            "h.png",
+        ];
+        for kind in ["kickoff", "walk"] {
+            let head = ["trial", kind];
+            let cli = Cli::try_parse_from(head.iter().chain(&flags))
+                .unwrap_or_else(|e| panic!("{kind}: {e}"));
+            let (trials, servers, json, plot) = match &cli.what {
+                TrialKind::Kickoff(a) => (a.trials, a.servers, a.common.json, a.plot.clone()),
+                TrialKind::Walk(a) => (a.trials, a.servers, a.common.json, a.plot.clone()),
+            };
+            assert_eq!((trials, servers, json), (7, 2, true), "{kind}");
+            assert_eq!(plot, Some(PathBuf::from("h.png")), "{kind}");
+        }
+        let e = Cli::try_parse_from(["trial", "walk", "--definition", "d", "--bogus"]);
+        assert!(e.is_err());
+    }
+}

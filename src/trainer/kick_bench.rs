@@ -20,7 +20,6 @@
 //! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial.
 
 use std::process::ExitCode;
-use std::sync::Arc;
 
 use clap::Args;
 use tracing::error;
@@ -30,9 +29,9 @@ use super::bench::{
 };
 use super::cli::CommonArgs;
 use super::monitor::{AgentPose, PlayMode, Snapshot, TrainerCommand};
-use super::players::{BrainFactory, PlayerSpec};
+use super::players::BrainFactory;
 use crate::protocol::{RobotType, Side};
-use crate::skills::kick::{KickKind, KickOrder, KickParameterSet, LongKickMotion};
+use crate::skills::kick::{KickKind, KickOrder};
 use crate::strategy::Order;
 
 /// Ball motion from its start that counts as the contact, m.
@@ -342,6 +341,11 @@ impl RobotBench for KickBench {
         )
     }
 
+    /// Ball travel.
+    fn histogram_column(&self) -> Option<usize> {
+        Some(0)
+    }
+
     fn footer(&self, report: &BenchReport) -> Option<String> {
         let s = &report.settings;
         let f = |k: &str| s[k].as_f64().map_or("-".to_owned(), |v| format!("{v:.2}"));
@@ -363,26 +367,13 @@ impl RobotBench for KickBench {
 /// The bench robot's unum ([`super::bench::bench_player`]).
 const BENCH_UNUM: u8 = 2;
 
-/// The brains of a kick bench: the data folder's players with its kick
-/// parameters and long-kick motion, ordered to kick.
+/// The brains of a kick bench: the data folder's players (with its kick
+/// parameters and long-kick motion, [`super::players::PlayerData`]),
+/// ordered to kick.
 fn kick_brains(a: &KickArgs) -> Result<BrainFactory, ExitCode> {
     let mut data = load_player_data(&a.common)?;
-    let bad = |e: String| {
-        error!("{e}");
-        ExitCode::from(2)
-    };
-    let kick = KickParameterSet::load(&a.common.data.join("params/kick.toml"))
-        .map_err(|e| bad(e.to_string()))?;
-    let long =
-        LongKickMotion::load(&a.common.data.join("motions")).map_err(|e| bad(e.join("\n")))?;
     data.order = Some(Order::Kick(a.kick));
-    let walk = data.walk.clone();
-    let base = data.brains();
-    Ok(Arc::new(move |spec: &PlayerSpec| {
-        base(spec)
-            .with_kick_parameters(&kick, &walk)
-            .with_long_kick(long.clone())
-    }))
+    Ok(data.brains())
 }
 
 pub fn run_kick(a: KickArgs) -> ExitCode {
@@ -409,6 +400,7 @@ pub fn run_kick(a: KickArgs) -> ExitCode {
         trials: a.trials,
         servers: a.servers,
         common: &a.common,
+        plot: None,
     };
     run_robot_bench(&bench, &run, &brains)
 }
