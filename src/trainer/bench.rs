@@ -45,6 +45,9 @@ pub enum BenchKind {
     /// Fall forward or backward on purpose, then get up: success, time
     /// from lying to stable standing.
     Getup(super::getup_bench::GetUpArgs),
+    /// Approach the ball from 0.5 m behind it and kick: ball travel,
+    /// direction error, time to contact, falls.
+    Kick(super::kick_bench::KickArgs),
 }
 
 #[derive(Debug, Args)]
@@ -181,6 +184,11 @@ pub trait RobotTrack {
     /// The trial's row, in the order of [`RobotBench::columns`] (the runner
     /// appends `wall_s`).
     fn values(&self) -> Vec<f64>;
+    /// Play left PlayOn after it had begun (a ball out, a goal); `true`
+    /// ends the trial. Default: wait for play to go on again.
+    fn play_stopped(&mut self, _s: &Snapshot) -> bool {
+        false
+    }
 }
 
 /// A single-robot bench: its trial logic, for [`run_robot_bench`].
@@ -265,11 +273,16 @@ async fn robot_attempt<B: RobotBench>(
     let start = bench.start(index, w.monitor().last());
     w.monitor().send(&start)?;
     let mut track = bench.track(index);
+    let mut playing = false;
     loop {
         let s = w.monitor().next().await?;
         if s.play_mode != Some(PlayMode::PlayOn) {
+            if playing && track.play_stopped(&s) {
+                break;
+            }
             continue;
         }
+        playing = true;
         let Some(robot) = s.agent(spec.side, spec.unum) else {
             return Err(TrialError::Failed {
                 server: w.id,
@@ -508,6 +521,7 @@ pub fn run_bench(a: BenchArgs) -> ExitCode {
         BenchKind::Stand(s) => run_stand(s),
         BenchKind::Walk(w) => super::walk_bench::run_walk(w),
         BenchKind::Getup(g) => super::getup_bench::run_getup(g),
+        BenchKind::Kick(k) => super::kick_bench::run_kick(k),
     }
 }
 

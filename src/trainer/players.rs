@@ -22,7 +22,7 @@ use crate::protocol::{RobotType, Side};
 use crate::setplay::bind::BoundSetplay;
 use crate::skills::getup::{GetUpMotions, GetUpParams};
 use crate::skills::joint_control::JointControlGains;
-use crate::skills::kick::KickParameterSet;
+use crate::skills::kick::{KickParameterSet, LongKickMotion};
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{WalkParameterSet, WalkToParams};
 use crate::strategy::behaviour::BehaviourParams;
@@ -63,6 +63,8 @@ pub struct PlayerData {
     pub formation: BeamFormation,
     pub walk: WalkParameterSet,
     pub kick: KickParameterSet,
+    /// The long keyframe kick, `DIR/motions/kick_long.toml`.
+    pub long_kick: LongKickMotion,
     pub joint_control: JointControlGains,
     pub walk_to: WalkToParams,
     pub behaviour: BehaviourParams,
@@ -89,6 +91,7 @@ impl PlayerData {
             formation: BeamFormation::load(&dir.join("formations/beam.toml")).map_err(|e| s(&e))?,
             walk: WalkParameterSet::load(&params("walk.toml")).map_err(|e| s(&e))?,
             kick: KickParameterSet::load(&params("kick.toml")).map_err(|e| s(&e))?,
+            long_kick: LongKickMotion::load(&dir.join("motions")).map_err(|e| e.join("\n"))?,
             joint_control: JointControlGains::load(&params("joint_control.toml"))
                 .map_err(|e| s(&e))?,
             walk_to: WalkToParams::load(&params("walk_to.toml")).map_err(|e| s(&e))?,
@@ -109,6 +112,7 @@ impl PlayerData {
             .with_team(team)
             .with_walk_parameters(&self.walk)
             .with_kick_parameters(&self.kick, &self.walk)
+            .with_long_kick(self.long_kick.clone())
             .with_joint_control(self.joint_control)
             .with_walk_to(self.walk_to)
             .with_behaviour(self.behaviour)

@@ -51,12 +51,29 @@ pub struct KickParameters {
     pub kick_ang_region_error_deg: f64,
     pub long_power: f64,
     pub pass_table: Vec<[f64; 2]>,
+    /// The long kick is the keyframe motion (`motions/kick_long.toml`);
+    /// false: the IK kick at `long_power`.
+    pub long_keyframe: bool,
+    /// The keyframe kick's wanted ball place: distance from the kicking
+    /// sole's front edge to the ball centre, and its lateral offset, m.
+    pub long_dist_to_ball: f64,
+    pub long_rel_desired_pos_y: f64,
+    /// Passes by the keyframe kick: (distance m, strike stretch) points
+    /// measured live, the nearest one played; the stretch (>= 1)
+    /// lengthens its strike frames.
+    /// Non-empty: every pass is a keyframe kick; empty: passes are IK
+    /// kicks by `pass_table`.
+    pub keyframe_pass_table: Vec<[f64; 2]>,
     pub long_distance: f64,
     pub long_spread: f64,
     pub pass_spread: f64,
     pub approach_speed: f64,
     pub approach_turn_deg: f64,
     pub approach_gain: f64,
+    /// Turns wider than this near the ball walk around it, deg, on a
+    /// circle of this radius (torso centre to ball), m.
+    pub orbit_above_deg: f64,
+    pub orbit_radius: f64,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -130,6 +147,24 @@ impl KickParameters {
         t.last().map_or(self.long_power, |l| l[1]).min(1.0)
     }
 
+    /// The farthest pass the IK kick's table serves, m.
+    pub fn ik_pass_reach(&self) -> f64 {
+        self.pass_table.last().map_or(0.0, |l| l[0])
+    }
+
+    /// The keyframe kick's strike stretch for a pass of `distance` m, or
+    /// `None` when the IK kick serves passes (no keyframe table): the
+    /// stretch of the table's point nearest in distance. Nearest, not
+    /// interpolated: live, the travel is not smooth in the stretch (type 0:
+    /// 5 -> 3.35 m, 6.4 -> 0.93 m, 7 -> 2.84 m; docs/BENCHMARKS.md), so
+    /// only measured stretches are played.
+    pub fn keyframe_pass_stretch(&self, distance: f64) -> Option<f64> {
+        self.keyframe_pass_table
+            .iter()
+            .min_by(|a, b| (a[0] - distance).abs().total_cmp(&(b[0] - distance).abs()))
+            .map(|p| p[1])
+    }
+
     /// Checks what the motion relies on.
     pub fn validate(&self) -> Result<(), String> {
         let durations = [
@@ -191,7 +226,27 @@ impl KickParameters {
         {
             return Err("pass_table: finite distances and positive powers".to_owned());
         }
+        if self
+            .keyframe_pass_table
+            .windows(2)
+            .any(|w| !(w[0][0] < w[1][0] && w[0][1] >= w[1][1]))
+        {
+            return Err(
+                "keyframe_pass_table: distances must rise strictly and stretches \
+                 must not rise"
+                    .to_owned(),
+            );
+        }
+        if self
+            .keyframe_pass_table
+            .iter()
+            .any(|[d, s]| !(d.is_finite() && s.is_finite() && (1.0..=40.0).contains(s)))
+        {
+            return Err("keyframe_pass_table: finite distances, stretches in [1, 40]".to_owned());
+        }
         let rest = [
+            self.long_dist_to_ball,
+            self.long_rel_desired_pos_y,
             self.torso_lean_deg,
             self.torso_forward,
             self.feed_forward,
@@ -208,7 +263,11 @@ impl KickParameters {
             self.approach_speed,
             self.approach_turn_deg,
             self.approach_gain,
+            self.orbit_above_deg,
         ];
+        if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
+            return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
+        }
         if rest.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());
         }
@@ -345,5 +404,25 @@ mod tests {
         assert!((p.pass_power(1.0) - 0.2).abs() < 1e-12);
         assert!((p.pass_power(20.0) - 1.0).abs() < 1e-12);
         assert!(p.pass_power(5.0) < p.pass_power(7.0));
+    }
+
+    #[test]
+    fn keyframe_passes_play_the_nearest_measured_stretch() {
+        let mut p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        p.pass_table = vec![[0.5, 0.4], [2.0, 1.0]];
+        p.keyframe_pass_table = vec![[3.0, 2.0], [9.0, 1.0]];
+        assert_eq!(p.keyframe_pass_stretch(1.5), Some(2.0));
+        assert_eq!(p.keyframe_pass_stretch(5.9), Some(2.0));
+        assert_eq!(p.keyframe_pass_stretch(6.1), Some(1.0));
+        assert_eq!(p.keyframe_pass_stretch(30.0), Some(1.0));
+        p.validate().unwrap();
+        p.keyframe_pass_table = vec![[3.0, 1.0], [9.0, 2.0]];
+        assert!(p.validate().is_err(), "a stretch rising with distance");
+        p.keyframe_pass_table = vec![[3.0, 0.5]];
+        assert!(p.validate().is_err(), "a stretch under 1");
+        p.keyframe_pass_table.clear();
+        assert_eq!(p.keyframe_pass_stretch(6.0), None);
     }
 }
