@@ -850,6 +850,7 @@ mod tests {
         b.set_order(Order::Kick(KickOrder {
             kind: KickKind::Long,
             direction: 0.0,
+            approach: [0.0; 8],
         }));
         b.perceive(&parse(b"(GS (unum 3) (team left) (t 1.00) (pm PlayOn))").unwrap());
         let mut out = String::new();

@@ -187,6 +187,20 @@ pub struct ApproachDeltas {
 }
 
 impl ApproachDeltas {
+    /// The deltas in §4.4 order (what the kick skill takes).
+    pub fn to_array(&self) -> [f64; 8] {
+        [
+            self.dist_to_ball,
+            self.dist_to_ball_min_x,
+            self.dist_to_ball_max_x,
+            self.dist_to_ball_min_y,
+            self.dist_to_ball_max_y,
+            self.rel_desired_pos_y,
+            self.kick_ang_error,
+            self.kick_ang_region_error,
+        ]
+    }
+
     pub fn from_slice(v: &[f64]) -> Option<ApproachDeltas> {
         let a: [f64; 8] = v.try_into().ok()?;
         Some(ApproachDeltas {

@@ -266,18 +266,22 @@ mod tests {
     }
 
     #[test]
-    fn at_our_kick_off_the_passer_goes_to_the_ball_and_others_stand() {
+    fn at_our_kick_off_the_passer_passes_and_others_stand() {
         let (mut s, mut w) = setup(11);
         w.update(&parse(b"(GS (unum 11) (team left) (t 0.00) (pm BeforeKickOff))").unwrap());
         s.decide(&w);
         w.update(&parse(b"(GS (t 0.00) (pm KickOff_Left))").unwrap());
         let d = s.decide(&w);
         assert!(d.beam.is_none());
-        let Order::WalkTo { target, avoid_ball } = d.order else {
+        // it passes back toward the kicker's side (the base pass target
+        // (-2.3, -1.45) from the ball at the centre)
+        let Order::Kick(k) = d.order else {
             panic!("{:?}", d.order)
         };
-        assert_eq!(avoid_ball, Some(Point2::origin()));
-        assert!(target.position().coords.norm() < 0.25, "{target:?}");
+        assert!(
+            matches!(k.kind, crate::skills::kick::KickKind::Pass { distance } if distance > 2.0)
+        );
+        assert!((k.direction - (-1.45f64).atan2(-2.3)).abs() < 1e-9, "{k:?}");
         let status = s.setplay_status().unwrap();
         assert_eq!((status.step, status.role), ("pass", Some("passer")));
         let (mut s, mut w) = setup(4);

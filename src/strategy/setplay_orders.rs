@@ -10,16 +10,19 @@
 //!   pose where the robot is, facing the point.
 //! - `Crouch` is [`Order::Crouch`]; `Mark` walks to `stand_at` facing the
 //!   opponent.
-//! - `PassTo`, `KickAtGoal`: approach only, no kick exists yet
-//!   ([`behaviour::approach_ball_for_kick`]); `Dribble` walks through the
-//!   ball ([`behaviour::dribble_by_walking_through`]).
+//! - `PassTo` is a pass of its distance toward its target and
+//!   `KickAtGoal` the long kick toward its target
+//!   ([`Order::Kick`]: the kick behaviour approaches, then kicks), each with
+//!   the setplay's approach deltas (thesis §4.4); `Dribble` walks through
+//!   the ball ([`behaviour::dribble_by_walking_through`]).
 
 use nalgebra::Point2;
 
 use super::behaviour::{self, BehaviourParams};
 use super::Order;
 use crate::protocol::Beam;
-use crate::setplay::view::Order as SetplayOrder;
+use crate::setplay::view::{ApproachDeltas, Order as SetplayOrder};
+use crate::skills::kick::{KickKind, KickOrder};
 use crate::skills::walk::Pose2;
 
 /// What the order needs to know of this cycle.
@@ -71,8 +74,16 @@ pub fn from_setplay(
         SetplayOrder::Mark {
             stand_at, heading, ..
         } => (walk_to(stand_at, heading), None),
-        SetplayOrder::PassTo { target, .. } | SetplayOrder::KickAtGoal { target, .. } => (
-            behaviour::approach_ball_for_kick(ctx.ball, target, params),
+        SetplayOrder::PassTo {
+            target,
+            distance,
+            approach,
+        } => (
+            kick_toward(KickKind::Pass { distance }, ctx.ball, target, &approach),
+            None,
+        ),
+        SetplayOrder::KickAtGoal { target, approach } => (
+            kick_toward(KickKind::Long, ctx.ball, target, &approach),
             None,
         ),
         SetplayOrder::Dribble { target } => (
@@ -80,6 +91,21 @@ pub fn from_setplay(
             None,
         ),
     }
+}
+
+/// A kick of `kind` from `ball` toward `target` (team frame).
+fn kick_toward(
+    kind: KickKind,
+    ball: Point2<f64>,
+    target: Point2<f64>,
+    approach: &ApproachDeltas,
+) -> Order {
+    let d = target - ball;
+    Order::Kick(KickOrder {
+        kind,
+        direction: d.y.atan2(d.x),
+        approach: approach.to_array(),
+    })
 }
 
 fn walk_to(at: Point2<f64>, heading: f64) -> Order {
@@ -177,26 +203,41 @@ mod tests {
                 avoid_ball: None
             }
         );
+        let mut deltas = ApproachDeltas::default();
+        deltas.dist_to_ball = 0.02;
+        deltas.kick_ang_error = -3.0;
         let pass = SetplayOrder::PassTo {
             target: Point2::new(-2.3, -1.45),
             distance: 2.7,
-            approach: ApproachDeltas::default(),
+            approach: deltas,
         };
         let (order, beam) = from_setplay(&pass, &ctx(false), &p);
         assert!(beam.is_none());
-        let Order::WalkTo { target, avoid_ball } = order else {
+        // a pass of the asked distance, backwards toward the target, with
+        // the definition's approach deltas
+        let Order::Kick(k) = order else {
             panic!("{order:?}")
         };
-        // behind the ball for a pass backwards: in the opponent half
-        assert!(target.x > 0.0 && avoid_ball == Some(Point2::origin()));
+        assert_eq!(k.kind, KickKind::Pass { distance: 2.7 });
+        assert!(
+            (k.direction - (-1.45f64).atan2(-2.3)).abs() < 1e-12,
+            "{k:?}"
+        );
+        assert_eq!(k.approach, [0.02, 0.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.0]);
+        // the ball as the setplay sees it is where the kick starts from
+        let off = OrderContext {
+            ball: Point2::new(1.0, 1.0),
+            ..ctx(false)
+        };
         let shot = SetplayOrder::KickAtGoal {
-            target: Point2::new(15.0, 0.0),
+            target: Point2::new(15.0, 1.0),
             approach: ApproachDeltas::default(),
         };
-        let Order::WalkTo { target, .. } = from_setplay(&shot, &ctx(false), &p).0 else {
+        let Order::Kick(k) = from_setplay(&shot, &off, &p).0 else {
             panic!()
         };
-        assert!((target.x + p.approach_distance).abs() < 1e-9 && target.heading.abs() < 1e-12);
+        assert_eq!((k.kind, k.approach), (KickKind::Long, [0.0; 8]));
+        assert!(k.direction.abs() < 1e-12, "{k:?}");
         let dribble = SetplayOrder::Dribble {
             target: Point2::new(-2.5, 0.0),
         };

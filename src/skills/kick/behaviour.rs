@@ -24,6 +24,11 @@ pub struct KickOrder {
     /// Kick direction in the team frame, rad (0 = toward the opponent
     /// goal); relative to the robot's heading while it is unknown.
     pub direction: f64,
+    /// Deltas on the approach tolerances, thesis §4.4 order (distance to
+    /// the ball, min/max x, min/max y, wanted y, kick angle error, angle
+    /// region error; m and deg): a setplay definition's optimized values.
+    /// Zeros keep the kick's own (`params/kick.toml`).
+    pub approach: [f64; 8],
 }
 
 impl KickOrder {
@@ -54,6 +59,7 @@ impl KickOrder {
         Ok(KickOrder {
             kind,
             direction: deg.to_radians(),
+            approach: [0.0; 8],
         })
     }
 }
@@ -82,6 +88,8 @@ pub struct KickBehaviour {
     /// approach tolerances (the IK kick's with its own wanted ball place).
     long: Option<(LongKickMotion, RobotType)>,
     long_tolerances: Tolerances,
+    /// The approach deltas both tolerances were made with.
+    deltas: [f64; 8],
     /// The keyframe kick under way.
     keyframe: Option<KeyframePlayer>,
     state: State,
@@ -95,6 +103,7 @@ impl KickBehaviour {
         KickBehaviour {
             tolerances: Tolerances::from_parameters(skill.parameters()),
             long_tolerances: long_tolerances(&skill, [0.0; 8]),
+            deltas: [0.0; 8],
             long: None,
             keyframe: None,
             skill,
@@ -119,6 +128,7 @@ impl KickBehaviour {
     pub fn set_deltas(&mut self, deltas: [f64; 8]) {
         self.tolerances = Tolerances::from_parameters(self.skill.parameters()).with_deltas(deltas);
         self.long_tolerances = long_tolerances(&self.skill, deltas);
+        self.deltas = deltas;
     }
 
     pub fn kicking(&self) -> bool {
@@ -183,6 +193,9 @@ impl KickBehaviour {
         gyro: Option<Vector3<f64>>,
     ) -> (Joints<Option<f64>>, Option<Joints<f64>>) {
         let now = world.time.unwrap_or(0.0);
+        if order.approach != self.deltas {
+            self.set_deltas(order.approach);
+        }
         self.track_standing(now, walk);
         let head = self.skill.parameters().head_pitch_deg.to_radians();
         let stand = |walk: &mut WalkSkill| {
