@@ -203,9 +203,11 @@ mod tests {
                 avoid_ball: None
             }
         );
-        let mut deltas = ApproachDeltas::default();
-        deltas.dist_to_ball = 0.02;
-        deltas.kick_ang_error = -3.0;
+        let deltas = ApproachDeltas {
+            dist_to_ball: 0.02,
+            kick_ang_error: -3.0,
+            ..Default::default()
+        };
         let pass = SetplayOrder::PassTo {
             target: Point2::new(-2.3, -1.45),
             distance: 2.7,
