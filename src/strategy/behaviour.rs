@@ -81,7 +81,7 @@ fn kick_direction(ball: Point2<f64>, target: Point2<f64>) -> Vector2<f64> {
     }
 }
 
-/// Approach only (no kick exists yet): walk to the pose behind `ball`
+/// Approach only, no kick (normal play's nearest player): walk to the pose behind `ball`
 /// for kicking it towards `target`, walking around the ball on the way.
 pub fn approach_ball_for_kick(
     ball: Point2<f64>,
