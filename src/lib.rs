@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 
 pub mod agent;
+pub mod data_file;
 pub mod protocol;
 pub mod setplay;
 pub mod skills;

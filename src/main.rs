@@ -67,7 +67,8 @@ enum Command {
         /// A recording folder with server.sexp.
         dir: PathBuf,
     },
-    /// Validate data files (setplays, declarations, definitions); prints
+    /// Validate data files (params, motions, formations, setplays) or a
+    /// whole data folder, as the player reads them; prints
     /// `file:line: what is wrong` and exits 1 on any error.
     Check {
         /// The files to check.
@@ -119,7 +120,7 @@ fn load_brain(
     team: &str,
     data: &std::path::Path,
 ) -> Result<Brain, String> {
-    let data = nao3d::trainer::players::PlayerData::load(data)?;
+    let data = nao3d::agent::data::PlayerData::load(data)?;
     // By name order the high-level kick-off comes first and wins the
     // triggers it shares with the mixed-level one.
     tracing::info!(
@@ -210,7 +211,7 @@ fn main() -> ExitCode {
         Command::Check { files } => {
             let mut failed = false;
             for file in &files {
-                match nao3d::setplay::check_file(file) {
+                match nao3d::agent::check::check_file(file) {
                     Ok(report) => {
                         eprintln!("{}: ok, {}", file.display(), report.summary);
                         for note in &report.notes {

@@ -1,7 +1,6 @@
-//! `nao3d check FILE...`: validates a data file, chosen by its root element
-//! (XML) or its extension. Setplays, declarations and definitions live
-//! here; other file kinds add a row to [`XML_CHECKERS`] or
-//! [`EXTENSION_CHECKERS`].
+//! The setplay part of `nao3d check FILE...` (`crate::agent::check` reads
+//! the other data files): validates a setplay XML file, chosen by its root
+//! element; another XML kind adds a row to [`XML_CHECKERS`].
 //!
 //! A definition is checked against the declaration with the same `<Name>`
 //! in its folder (an error when there is none) and bound to the setplay of
@@ -31,8 +30,6 @@ pub struct CheckReport {
 
 /// Checks one XML file whose root element has been read.
 pub type XmlChecker = fn(&Path, &Element) -> Result<CheckReport, Vec<Diagnostic>>;
-/// Checks one file of another format from its text.
-pub type TextChecker = fn(&Path, &str) -> Result<CheckReport, Vec<Diagnostic>>;
 
 /// XML files by root element.
 pub const XML_CHECKERS: &[(&str, XmlChecker)] = &[
@@ -41,85 +38,14 @@ pub const XML_CHECKERS: &[(&str, XmlChecker)] = &[
     ("SetplayDefinition", check_definition),
 ];
 
-/// Files other than XML, by extension.
-pub const EXTENSION_CHECKERS: &[(&str, TextChecker)] = &[("toml", check_toml)];
-
-/// A `file:line: message` string (the motion and params loaders' style)
-/// as a [`Diagnostic`] of `path`.
-fn diagnostic_of(path: &Path, text: &str) -> Diagnostic {
-    let prefix = format!("{}:", path.display());
-    let rest = text.strip_prefix(&prefix).unwrap_or(text);
-    match rest.split_once(": ") {
-        Some((line, message)) => match line.parse() {
-            Ok(line) => Diagnostic::at(path, line, message),
-            Err(_) => Diagnostic::file(path, rest),
-        },
-        None => Diagnostic::file(path, rest),
-    }
-}
-
-/// TOML data files: keyframe motions (a file with `[[frame]]`s, checked
-/// as the player loads it, joint speeds for every type included) and the
-/// motion core's parameter files, by name.
-fn check_toml(path: &Path, text: &str) -> Result<CheckReport, Vec<Diagnostic>> {
-    use crate::skills::getup::GetUpParams;
-    use crate::skills::keyframe::Motion;
-    use crate::skills::pose::LegPoseParams;
-    let is_motion = toml::from_str::<toml::Table>(text)
-        .map(|t| t.contains_key("frame"))
-        .unwrap_or(path.parent().and_then(|p| p.file_name()) == Some("motions".as_ref()));
-    if is_motion {
-        let m = Motion::parse(path, text)
-            .map_err(|e| e.iter().map(|d| diagnostic_of(path, d)).collect::<Vec<_>>())?;
-        let times: Vec<String> = crate::protocol::RobotType::ALL
-            .iter()
-            .map(|t| format!("{:.2}", m.duration(*t)))
-            .collect();
-        return Ok(CheckReport {
-            kind: "motion",
-            summary: format!(
-                "motion {:?}: {} frames, {} s (types 0-4)",
-                m.name,
-                m.frames.len(),
-                times.join("/")
-            ),
-            notes: Vec::new(),
-        });
-    }
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    let parsed = match name {
-        "getup.toml" => crate::agent::config::parse_toml::<GetUpParams>(path, text).map(|_| "get-up"),
-        "crouch.toml" | "stand_pose.toml" => {
-            crate::agent::config::parse_toml::<LegPoseParams>(path, text).map(|_| "pose")
-        }
-        _ => {
-            return Err(vec![Diagnostic::file(
-                path,
-                "unknown TOML file (nao3d check reads motions and getup.toml, crouch.toml, stand_pose.toml)",
-            )])
-        }
-    };
-    match parsed {
-        Ok(kind) => Ok(CheckReport {
-            kind,
-            summary: format!("{kind} parameters"),
-            notes: Vec::new(),
-        }),
-        Err(e) => Err(vec![diagnostic_of(path, &e.to_string())]),
-    }
-}
-
-/// Checks `path`, whatever kind of file it is.
+/// Checks the setplay XML file `path`, whichever of the three kinds it is.
 pub fn check_file(path: &Path) -> Result<CheckReport, Vec<Diagnostic>> {
     let text = read_text(path).map_err(|d| vec![d])?;
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if let Some((_, checker)) = EXTENSION_CHECKERS.iter().find(|(e, _)| *e == ext) {
-        return checker(path, &text);
-    }
     if ext != "xml" {
         return Err(vec![Diagnostic::file(
             path,
-            format!("unknown file kind .{ext} (nao3d check reads .xml and .toml files)"),
+            format!("unknown file kind .{ext} (setplay files are .xml)"),
         )]);
     }
     let root = xml::parse(path, &text).map_err(|d| vec![d])?;
@@ -351,51 +277,4 @@ pub fn load_setplays(dir: &Path) -> Result<Vec<BoundSetplay>, Diagnostic> {
         out.push((path, b));
     }
     Ok(out.into_iter().map(|(_, b)| b).collect())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn temp(name: &str, text: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("nao3d-check-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let p = dir.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    }
-
-    #[test]
-    fn the_motion_core_files_pass() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        for f in [
-            "motions/getup_front.toml",
-            "motions/getup_back.toml",
-            "motions/roll_side.toml",
-            "motions/fall_protect.toml",
-            "params/getup.toml",
-            "params/crouch.toml",
-            "params/stand_pose.toml",
-        ] {
-            let r = check_file(&root.join(f));
-            assert!(r.is_ok(), "{f}: {r:?}");
-        }
-    }
-
-    #[test]
-    fn bad_toml_files_name_file_and_line() {
-        let p = temp(
-            "bad_motion.toml",
-            "name = \"x\"\n[[frame]]\nduration = 0.5\njoints = { knee_pitch = 20.0 }\n",
-        );
-        let e = check_file(&p).unwrap_err();
-        assert_eq!(e[0].line, Some(4), "{e:?}");
-        assert!(e[0].to_string().contains("knee_pitch"), "{e:?}");
-        let p = temp("getup.toml", "settle_time = 0.1\nbogus = 1\n");
-        let e = check_file(&p).unwrap_err();
-        assert_eq!(e[0].path, p);
-        assert!(e[0].line.is_some(), "{e:?}");
-        let p = temp("other.toml", "a = 1\n");
-        assert!(check_file(&p).is_err());
-    }
 }

@@ -1,10 +1,10 @@
 //! One problem found in a data file, as `file:line: what is wrong` (the
-//! project's error style, see [`crate::agent::config::ConfigError`]).
+//! project's error style, see [`crate::data_file::ConfigError`]).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::agent::config::ConfigError;
+use crate::data_file::ConfigError;
 
 /// A problem in a file; `line` is 1-based, `None` when the file could not be
 /// read at all.

@@ -10,7 +10,7 @@ use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
 use super::diagnostic::Diagnostic;
-use crate::agent::config::line_of;
+use crate::data_file::line_of;
 
 /// An attribute with the line it stands on.
 #[derive(Debug, Clone, PartialEq)]

@@ -118,8 +118,8 @@ pub struct GetUpParams {
 pub const DEFAULT_GETUP_TOML: &str = include_str!("../../params/getup.toml");
 
 impl GetUpParams {
-    pub fn load(path: &Path) -> Result<Self, crate::agent::config::ConfigError> {
-        crate::agent::config::load_toml(path)
+    pub fn load(path: &Path) -> Result<Self, crate::data_file::ConfigError> {
+        crate::data_file::load_toml(path)
     }
 }
 

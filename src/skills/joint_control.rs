@@ -78,8 +78,8 @@ pub const DEFAULT_JOINT_CONTROL_TOML: &str = include_str!("../../params/joint_co
 
 impl JointControlGains {
     /// Reads a gains file; errors name the file, line and field.
-    pub fn load(path: &std::path::Path) -> Result<Self, crate::agent::config::ConfigError> {
-        crate::agent::config::load_toml(path)
+    pub fn load(path: &std::path::Path) -> Result<Self, crate::data_file::ConfigError> {
+        crate::data_file::load_toml(path)
     }
 
     /// The tuned gains of the crate's data file (falls back to the

@@ -55,7 +55,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::joint_control::CYCLE;
-use crate::agent::config::line_of;
+use crate::data_file::line_of;
 use crate::protocol::{JointId, Joints, RobotType};
 
 /// The file name of a joint in motion files.

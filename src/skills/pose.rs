@@ -55,21 +55,18 @@ pub const DEFAULT_STAND_POSE_TOML: &str = include_str!("../../params/stand_pose.
 pub const DEFAULT_CROUCH_TOML: &str = include_str!("../../params/crouch.toml");
 
 impl LegPoseParams {
-    pub fn load(path: &Path) -> Result<Self, crate::agent::config::ConfigError> {
-        crate::agent::config::load_toml(path)
+    pub fn load(path: &Path) -> Result<Self, crate::data_file::ConfigError> {
+        crate::data_file::load_toml(path)
     }
 
     /// The stand of `params/stand_pose.toml`.
-    pub fn builtin_stand() -> Result<Self, crate::agent::config::ConfigError> {
-        crate::agent::config::parse_toml(
-            Path::new("params/stand_pose.toml"),
-            DEFAULT_STAND_POSE_TOML,
-        )
+    pub fn builtin_stand() -> Result<Self, crate::data_file::ConfigError> {
+        crate::data_file::parse_toml(Path::new("params/stand_pose.toml"), DEFAULT_STAND_POSE_TOML)
     }
 
     /// The blocking crouch of `params/crouch.toml`.
-    pub fn builtin_crouch() -> Result<Self, crate::agent::config::ConfigError> {
-        crate::agent::config::parse_toml(Path::new("params/crouch.toml"), DEFAULT_CROUCH_TOML)
+    pub fn builtin_crouch() -> Result<Self, crate::data_file::ConfigError> {
+        crate::data_file::parse_toml(Path::new("params/crouch.toml"), DEFAULT_CROUCH_TOML)
     }
 
     /// Where the feet go, in the torso frame.
@@ -209,8 +206,8 @@ mod tests {
         LegPoseParams::builtin_stand().unwrap();
         LegPoseParams::builtin_crouch().unwrap();
         let bad = format!("{DEFAULT_CROUCH_TOML}\nwidth = 1.0\n");
-        let e = crate::agent::config::parse_toml::<LegPoseParams>(Path::new("c.toml"), &bad)
-            .unwrap_err();
+        let e =
+            crate::data_file::parse_toml::<LegPoseParams>(Path::new("c.toml"), &bad).unwrap_err();
         assert!(e.to_string().contains("unknown field"), "{e}");
     }
 

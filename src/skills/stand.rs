@@ -34,8 +34,8 @@ pub const DEFAULT_STAND_TOML: &str = include_str!("../../params/stand.toml");
 
 impl StandPose {
     /// Reads a pose file; errors name the file, line and field.
-    pub fn load(path: &Path) -> Result<StandPose, crate::agent::config::ConfigError> {
-        crate::agent::config::load_toml(path)
+    pub fn load(path: &Path) -> Result<StandPose, crate::data_file::ConfigError> {
+        crate::data_file::load_toml(path)
     }
 
     pub fn builtin() -> StandPose {

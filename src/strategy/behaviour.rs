@@ -15,7 +15,7 @@ use nalgebra::{Point2, Vector2};
 use serde::Deserialize;
 
 use super::Order;
-use crate::agent::config::{load_checked, parse_checked, ConfigError, Validate};
+use crate::data_file::{load_checked, parse_checked, ConfigError, Validate};
 use crate::setplay::roles::GOALIE;
 use crate::skills::walk::Pose2;
 use crate::world::World;

@@ -6,7 +6,9 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::data_file::{load_checked, ConfigError, Validate};
 use crate::protocol::Beam;
+use crate::world::field;
 
 /// Kick-off positions (own-team frame) by unum, from `formations/beam.toml`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -26,38 +28,38 @@ impl BeamFormation {
         })
     }
 
-    pub fn load(path: &Path) -> Result<BeamFormation, crate::agent::config::ConfigError> {
-        let f: BeamFormation = crate::agent::config::load_toml(path)?;
-        f.validate(path)?;
-        Ok(f)
-    }
-
-    fn validate(&self, path: &Path) -> Result<(), crate::agent::config::ConfigError> {
-        let bad = |message: String| crate::agent::config::ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        };
-        if self.positions.len() != 11 {
-            return Err(bad(format!(
-                "positions: {} entries, one per unum 1..11 expected",
-                self.positions.len()
-            )));
-        }
-        for (k, [x, y, r]) in self.positions.iter().enumerate() {
-            let finite = x.is_finite() && y.is_finite() && r.is_finite();
-            if !finite || !(-15.0..=0.0).contains(x) || y.abs() > 10.0 {
-                return Err(bad(format!(
-                    "positions[{k}]: ({x}, {y}) is not in the own half"
-                )));
-            }
-        }
-        Ok(())
+    pub fn load(path: &Path) -> Result<BeamFormation, ConfigError> {
+        load_checked(path)
     }
 
     pub fn position(&self, unum: u8) -> Option<Beam> {
         let [x, y, rotation_deg] = *self.positions.get(usize::from(unum).checked_sub(1)?)?;
         Some(Beam { x, y, rotation_deg })
+    }
+}
+
+impl Validate for BeamFormation {
+    /// Eleven places, each inside the own half with the body clear of the
+    /// half-way line ([`field::BEAM_OWN_HALF_MARGIN_M`]: the server moves a
+    /// player that reaches over it) and on the field.
+    fn validate(&self) -> Result<(), String> {
+        if self.positions.len() != 11 {
+            return Err(format!(
+                "positions: {} entries, one per unum 1..11 expected",
+                self.positions.len()
+            ));
+        }
+        let x_range = -field::HALF_LENGTH..=-field::BEAM_OWN_HALF_MARGIN_M;
+        for (k, [x, y, r]) in self.positions.iter().enumerate() {
+            let finite = x.is_finite() && y.is_finite() && r.is_finite();
+            if !finite || !x_range.contains(x) || y.abs() > field::HALF_WIDTH {
+                return Err(format!(
+                    "positions[{k}]: ({x}, {y}) is not in the own half at least {} m from the half-way line",
+                    field::BEAM_OWN_HALF_MARGIN_M
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -68,7 +70,7 @@ mod tests {
     #[test]
     fn builtin_formation_is_valid() {
         let f: BeamFormation = toml::from_str(DEFAULT_BEAM_TOML).unwrap();
-        f.validate(Path::new("formations/beam.toml")).unwrap();
+        f.validate().unwrap();
         assert!(
             f.position(1).is_some_and(|b| b.x < -13.0),
             "the goalie starts in goal"
@@ -77,10 +79,26 @@ mod tests {
     }
 
     #[test]
-    fn positions_outside_the_own_half_are_refused() {
-        let text = DEFAULT_BEAM_TOML.replace("[-14.0, 0.0, 0.0]", "[3.0, 0.0, 0.0]");
-        let f: BeamFormation = toml::from_str(&text).unwrap();
-        let e = f.validate(Path::new("b.toml")).unwrap_err();
-        assert!(e.to_string().contains("own half"), "{e}");
+    fn positions_outside_the_own_half_are_refused_at_their_line() {
+        for (place, ok) in [("[3.0, 0.0, 0.0]", false), ("[-0.2, 0.0, 0.0]", false)]
+            .into_iter()
+            .chain([("[-0.3, 0.0, 0.0]", true), ("[-14.0, 9.9, 0.0]", true)])
+        {
+            let text = DEFAULT_BEAM_TOML.replace("[-14.0, 0.0, 0.0]", place);
+            let r = crate::data_file::parse_checked::<BeamFormation>(Path::new("b.toml"), &text);
+            assert_eq!(r.is_ok(), ok, "{place}: {r:?}");
+            if let Err(e) = r {
+                let line = text
+                    .lines()
+                    .position(|l| l.starts_with("positions"))
+                    .unwrap()
+                    + 1;
+                assert!(
+                    e.to_string().starts_with(&format!("b.toml:{line}: ")),
+                    "{e}"
+                );
+                assert!(e.to_string().contains("own half"), "{e}");
+            }
+        }
     }
 }

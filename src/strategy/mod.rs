@@ -82,16 +82,7 @@ pub struct Decision {
 const BEAM_AGAIN_M: f64 = 0.05;
 const BEAM_AGAIN_DEG: f64 = 3.0;
 
-/// How far behind the half-way line a beam puts the torso at least, m.
-/// In `BeforeKickOff` (and after a goal) the server moves every player
-/// whose body's bounding rectangle reaches into the opponents' half by
-/// 2.2-4.4 m further back (rcssserver3d 0.7.2,
-/// `SoccerRuleAspect::UpdateBeforeKickOff` and `ClearPlayersBeforeKickOff`:
-/// `ClearPlayers(mRightHalf, FreeKickMoveDist, TI_LEFT)` on the agent's
-/// bounding rectangle, not its torso). A standing NAO's feet, arms and hands
-/// reach up to about 0.15 m from the torso centre in any heading; a kick-off
-/// place nearer the line than this margin is a place the server punishes.
-pub const BEAM_OWN_HALF_MARGIN_M: f64 = 0.3;
+pub use crate::world::field::BEAM_OWN_HALF_MARGIN_M;
 
 /// `b` kept where the server lets it stay before a kick-off: the torso at
 /// least [`BEAM_OWN_HALF_MARGIN_M`] inside the own half (team frame: own

@@ -19,6 +19,17 @@ pub const CENTER_CIRCLE_RADIUS: f64 = 2.0;
 /// Ball radius, metres.
 pub const BALL_RADIUS: f64 = 0.042;
 
+/// How far behind the half-way line a beam puts the torso at least, m.
+/// In `BeforeKickOff` (and after a goal) the server moves every player
+/// whose body's bounding rectangle reaches into the opponents' half by
+/// 2.2-4.4 m further back (rcssserver3d 0.7.2,
+/// `SoccerRuleAspect::UpdateBeforeKickOff` and `ClearPlayersBeforeKickOff`:
+/// `ClearPlayers(mRightHalf, FreeKickMoveDist, TI_LEFT)` on the agent's
+/// bounding rectangle, not its torso). A standing NAO's feet, arms and hands
+/// reach up to about 0.15 m from the torso centre in any heading; a kick-off
+/// place nearer the line than this margin is a place the server punishes.
+pub const BEAM_OWN_HALF_MARGIN_M: f64 = 0.3;
+
 /// x of the penalty-area front lines (`soccer.rsg`: half length - 1.8).
 pub const PENALTY_X: f64 = HALF_LENGTH - PENALTY_AREA_DEPTH;
 

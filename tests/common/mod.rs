@@ -19,8 +19,11 @@ pub fn shared_recordings() -> Option<PathBuf> {
     p.is_dir().then_some(p)
 }
 
-/// Every folder below `root` that holds a server.sexp.
-pub fn recording_dirs(root: &std::path::Path) -> Vec<PathBuf> {
+/// Every file below `root` (any depth) that `keep` accepts, sorted.
+pub fn files_below(
+    root: &std::path::Path,
+    keep: impl Fn(&std::path::Path) -> bool,
+) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -31,11 +34,20 @@ pub fn recording_dirs(root: &std::path::Path) -> Vec<PathBuf> {
             let p = e.path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.file_name().is_some_and(|n| n == "server.sexp") {
-                out.push(d.clone());
+            } else if keep(&p) {
+                out.push(p);
             }
         }
     }
     out.sort();
     out
+}
+
+/// Every folder below `root` that holds a server.sexp.
+pub fn recording_dirs(root: &std::path::Path) -> Vec<PathBuf> {
+    let sexp = |p: &std::path::Path| p.file_name().is_some_and(|n| n == "server.sexp");
+    files_below(root, sexp)
+        .into_iter()
+        .filter_map(|p| p.parent().map(std::path::Path::to_path_buf))
+        .collect()
 }

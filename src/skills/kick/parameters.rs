@@ -8,12 +8,11 @@
 //! approach tolerances are the eight of thesis §4.4, in the order the
 //! setplay's `Approach` deltas use (docs/setplays.md).
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::config::{parse_toml, ConfigError};
+use crate::data_file::{parse_per_type, ConfigError};
 use crate::protocol::RobotType;
 
 /// The kick parameters of one robot type. Degrees where a name says
@@ -275,15 +274,6 @@ impl KickParameters {
     }
 }
 
-/// `params/kick.toml`: a default block and sparse per-type overrides.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct KickFile {
-    default: KickParameters,
-    #[serde(default)]
-    r#type: BTreeMap<String, toml::Table>,
-}
-
 /// The kick parameters of all five types.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KickParameterSet {
@@ -304,40 +294,10 @@ impl KickParameterSet {
 
     /// Parses the file's text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<KickParameterSet, ConfigError> {
-        let file: KickFile = parse_toml(path, text)?;
-        let invalid = |message: String| ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        };
-        if let Some(k) = file.r#type.keys().find(|k| {
-            k.parse::<u8>()
-                .ok()
-                .and_then(RobotType::new)
-                .is_none_or(|t| t.id().to_string() != **k)
-        }) {
-            return Err(invalid(format!("type.{k}: robot types are 0..4")));
-        }
-        let base =
-            toml::Table::try_from(&file.default).map_err(|e| invalid(format!("default: {e}")))?;
-        let per_type = RobotType::ALL
-            .iter()
-            .map(|t| {
-                let mut table = base.clone();
-                for (k, v) in file.r#type.get(&t.id().to_string()).into_iter().flatten() {
-                    if table.insert(k.clone(), v.clone()).is_none() {
-                        return Err(invalid(format!("type.{}: unknown field `{k}`", t.id())));
-                    }
-                }
-                let p: KickParameters = table
-                    .try_into()
-                    .map_err(|e| invalid(format!("type.{}: {e}", t.id())))?;
-                p.validate()
-                    .map_err(|m| invalid(format!("type.{}: {m}", t.id())))?;
-                Ok(p)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(KickParameterSet { per_type })
+        let per_type = parse_per_type(path, text, KickParameters::validate)?;
+        Ok(KickParameterSet {
+            per_type: per_type.into(),
+        })
     }
 
     pub fn builtin() -> KickParameterSet {

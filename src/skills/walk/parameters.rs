@@ -2,12 +2,11 @@
 //! `params/walk.toml` (with per-robot-type overrides) so that an optimizer
 //! can rewrite it. Unknown fields are errors.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::config::{parse_toml, ConfigError};
+use crate::data_file::{parse_per_type, ConfigError};
 
 /// The walk's parameters for one robot type. Lengths in metres, times in
 /// seconds, angles in degrees in the file and radians in code where a name
@@ -80,15 +79,6 @@ pub struct WalkParameters {
     pub preview_jerk_weight: f64,
 }
 
-/// `params/walk.toml`: a default block and sparse per-type overrides.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct WalkFile {
-    default: WalkParameters,
-    #[serde(default)]
-    r#type: BTreeMap<String, toml::Table>,
-}
-
 /// The walk parameters of all five types.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WalkParameterSet {
@@ -109,40 +99,7 @@ impl WalkParameterSet {
 
     /// Parses the file's text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<WalkParameterSet, ConfigError> {
-        let file: WalkFile = parse_toml(path, text)?;
-        let invalid = |message: String| ConfigError::Invalid {
-            path: path.to_owned(),
-            line: 1,
-            message,
-        };
-        let default_table =
-            toml::Table::try_from(&file.default).map_err(|e| invalid(format!("default: {e}")))?;
-        let mut per_type = Vec::with_capacity(5);
-        for t in 0..5 {
-            let mut table = default_table.clone();
-            if let Some(over) = file.r#type.get(&t.to_string()) {
-                for (k, v) in over {
-                    if !table.contains_key(k) {
-                        return Err(invalid(format!("type.{t}: unknown field `{k}`")));
-                    }
-                    table.insert(k.clone(), v.clone());
-                }
-            }
-            let p: WalkParameters = table
-                .try_into()
-                .map_err(|e| invalid(format!("type.{t}: {e}")))?;
-            p.validate()
-                .map_err(|m| invalid(format!("type.{t}: {m}")))?;
-            per_type.push(p);
-        }
-        for k in file.r#type.keys() {
-            if !matches!(k.as_str(), "0" | "1" | "2" | "3" | "4") {
-                return Err(invalid(format!("type.{k}: robot types are 0..4")));
-            }
-        }
-        let per_type: [WalkParameters; 5] = per_type
-            .try_into()
-            .map_err(|_| invalid("five robot types expected".to_owned()))?;
+        let per_type = parse_per_type(path, text, WalkParameters::validate)?;
         Ok(WalkParameterSet { per_type })
     }
 

@@ -24,7 +24,7 @@ use nalgebra::{Point2, Vector2};
 use serde::Deserialize;
 
 use super::footsteps::WalkCommand;
-use crate::agent::config::{load_checked, parse_checked, ConfigError, Validate};
+use crate::data_file::{load_checked, parse_checked, ConfigError, Validate};
 
 /// A pose on the field: position (m) and heading (rad, 0 = towards the
 /// opponent goal, counter-clockwise positive), team frame.
