@@ -11,7 +11,9 @@ use nao3d::setplay::bind::{bind, BoundSetplay, Options};
 use nao3d::setplay::executor::{Event, Executor, Outcome, Tick};
 use nao3d::setplay::reader::read_setplay;
 use nao3d::setplay::sync_message::{SyncMessage, SyncState};
-use nao3d::setplay::view::{BallView, Opponent, Order, PlayMode, Teammate, WorldView};
+use nao3d::setplay::view::{
+    BallView, Opponent, Order, PlayMode, Team as Owner, Teammate, WorldView,
+};
 use nao3d::setplay::xml;
 
 /// formations/beam.toml
@@ -282,7 +284,7 @@ fn kick_off_walks_through_every_step_to_the_finish() {
     assert!(ticks.iter().all(|(_, t)| t.events.is_empty()));
 
     // The referee starts the kick-off: pass.
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     let ticks = team.tick(&w);
     assert!(team.all_in("pass"));
     let Some(Order::PassTo {
@@ -389,7 +391,7 @@ fn to_receive() -> (Team, World) {
     let (mut team, mut w, _) = start(Options::FromFile);
     w.place(11, Point2::new(-0.3, 0.0));
     w.place(10, Point2::new(-2.6, -1.6));
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     team.tick(&w);
     w.time = 1.0;
     w.mode = PlayMode::PlayOn;
@@ -494,7 +496,7 @@ fn time_out_aborts() {
 fn the_kicker_down_aborts_a_wall_player_down_does_not() {
     let (mut team, mut w, _) = start(Options::Only(&["CrouchWall"]));
     let wall = team.agents[0].1.assignment().unwrap()[2].unwrap();
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     team.tick(&w);
     w.mates.iter_mut().find(|t| t.unum == wall).unwrap().down = true;
     for k in 1..=5 {
@@ -524,7 +526,7 @@ fn team_messages_keep_the_participants_in_step() {
     let (mut team, mut w, _) = start(Options::FromFile);
     w.place(11, Point2::new(-0.3, 0.0));
     w.place(10, Point2::new(-2.6, -1.6));
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     team.tick(&w);
     // Only the passer sees the ball go; everyone else still sees it still.
     w.time = 1.0;
@@ -587,7 +589,7 @@ fn team_messages_keep_the_participants_in_step() {
 #[test]
 fn an_agent_that_missed_the_start_joins_from_messages() {
     let (mut team, mut w, _) = start(Options::FromFile);
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     w.time = 0.0;
     let ticks = team.tick(&w);
     let heard: Vec<SyncMessage> = ticks.iter().filter_map(|(_, t)| t.say).collect();
@@ -623,7 +625,7 @@ fn an_agent_that_missed_the_start_joins_from_messages() {
 fn the_shadow_wall_marks_distinct_opponents() {
     let (mut team, mut w, _) = start(Options::Only(&["ShadowWall"]));
     let assignment = team.agents[0].1.assignment().unwrap().to_vec();
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     w.opponents = vec![
         Opponent {
             unum: Some(2),
@@ -713,7 +715,7 @@ fn too_few_players_means_no_setplay() {
 #[test]
 fn their_kick_off_aborts_the_waiting_setplay() {
     let (mut team, mut w, _) = start(Options::FromFile);
-    w.mode = PlayMode::TheirKickOff;
+    w.mode = PlayMode::KickOff(Owner::Them);
     let ticks = team.tick(&w);
     assert!(ticks.iter().all(|(_, t)| t.order.is_none()));
     assert!(team.agents.iter().all(|(_, e)| e.status().is_none()));
@@ -757,7 +759,7 @@ mod free_kick_agreement {
         team.budget = budget;
         team.agents.retain(|(u, _)| mates.contains_key(u));
         let mut w = World::new();
-        w.mode = PlayMode::OurFreeKick;
+        w.mode = PlayMode::FreeKick(Owner::Us);
         w.time = 100.0;
         w.mates = mates
             .iter()
@@ -858,7 +860,7 @@ fn kick_off_on_the_servers_hearing_budget() {
     let mut w = World::new();
     team.tick(&w);
     assert!(team.all_in("position"));
-    w.mode = PlayMode::OurKickOff;
+    w.mode = PlayMode::KickOff(Owner::Us);
     assert_eq!(
         run_until(&mut team, &mut w, 1, |t| t.all_in("pass")),
         Some(1)

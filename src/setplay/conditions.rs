@@ -7,7 +7,7 @@
 use nalgebra::Point2;
 
 use super::model::Condition;
-use super::view::{PlayMode, WorldView};
+use super::view::{PlayMode, Team, WorldView};
 
 /// What a condition is judged on, besides the view.
 pub struct Context<'a, 'v> {
@@ -48,7 +48,7 @@ pub fn holds(c: &Condition, ctx: &Context<'_, '_>) -> bool {
         Condition::ParticipantDown { seconds, roles } => {
             (ctx.longest_down)(roles).is_some_and(|d| d >= *seconds)
         }
-        Condition::Goal => v.play_mode == PlayMode::OurGoal,
+        Condition::Goal => v.play_mode == PlayMode::Goal(Team::Us),
     }
 }
 

@@ -19,7 +19,7 @@ use super::conditions::{holds, Context};
 use super::model::{Action, Anchor, Heading, PassTarget, Point, Setplay, Target};
 use super::roles::{assign, assign_marks};
 use super::sync_message::{to_ds, SyncMessage, SyncState};
-use super::view::{Order, PlayMode, WorldView};
+use super::view::{Order, PlayMode, Team, WorldView};
 use crate::world::field;
 
 /// How a setplay ended.
@@ -288,7 +288,8 @@ impl Executor {
 
     fn assign(&self, sp: &Setplay, view: &WorldView<'_>) -> Vec<Option<u8>> {
         // The ball spot every agent knows: the centre at a kick-off.
-        let anchor = if view.play_mode.is_kick_off() || view.play_mode == PlayMode::TheirGoal {
+        let anchor = if view.play_mode.is_kick_off() || view.play_mode == PlayMode::Goal(Team::Them)
+        {
             Point2::origin()
         } else {
             view.ball.pos

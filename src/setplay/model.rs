@@ -6,7 +6,7 @@
 //! reads it.
 
 use super::expr::Expr;
-use super::view::PlayMode;
+use super::view::{PlayMode, Team};
 
 /// The most steps a setplay may have (they travel as one base-36 digit in
 /// the sync message, two digits being kept for the outcome).
@@ -308,7 +308,9 @@ impl Setplay {
             && self.triggers.iter().all(|t| {
                 matches!(
                     t.play_mode,
-                    PlayMode::BeforeKickOff | PlayMode::OurKickOff | PlayMode::TheirGoal
+                    PlayMode::BeforeKickOff
+                        | PlayMode::KickOff(Team::Us)
+                        | PlayMode::Goal(Team::Them)
                 )
             })
     }

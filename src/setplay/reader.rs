@@ -150,7 +150,7 @@ fn resolve_transitions(path: &Path, sp: &mut Setplay) -> Result<(), Diagnostic> 
 }
 
 fn play_mode(path: &Path, a: &Attr) -> Result<PlayMode, Diagnostic> {
-    PlayMode::from_name(a.value.trim()).ok_or_else(|| {
+    super::view::play_mode_from_name(a.value.trim()).ok_or_else(|| {
         a.err(
             path,
             format!(

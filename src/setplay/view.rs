@@ -7,123 +7,48 @@ use nalgebra::{Point2, Vector2};
 
 use super::sync_message::SyncMessage;
 
-/// The play mode in our terms (protocol.md §8 names them by side).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PlayMode {
-    BeforeKickOff,
-    OurKickOff,
-    TheirKickOff,
-    PlayOn,
-    OurKickIn,
-    TheirKickIn,
-    OurCornerKick,
-    TheirCornerKick,
-    OurGoalKick,
-    TheirGoalKick,
-    /// We were caught offside (a free kick for them).
-    OurOffside,
-    TheirOffside,
-    GameOver,
-    /// We scored.
-    OurGoal,
-    TheirGoal,
-    OurFreeKick,
-    TheirFreeKick,
-    OurDirectFreeKick,
-    TheirDirectFreeKick,
-    OurPass,
-    TheirPass,
-}
+/// The play mode in our terms: the world's (`world::game::PlayMode`).
+pub use crate::world::game::{PlayMode, Team};
+use Team::{Them, Us};
 
-/// Every play mode with its name in setplay files.
+/// Every play mode with its name in setplay files (`OurKickOff`:
+/// `KickOff(Us)`; "Our" is the team running the setplay).
 pub const PLAY_MODES: [(PlayMode, &str); 21] = [
     (PlayMode::BeforeKickOff, "BeforeKickOff"),
-    (PlayMode::OurKickOff, "OurKickOff"),
-    (PlayMode::TheirKickOff, "TheirKickOff"),
+    (PlayMode::KickOff(Us), "OurKickOff"),
+    (PlayMode::KickOff(Them), "TheirKickOff"),
     (PlayMode::PlayOn, "PlayOn"),
-    (PlayMode::OurKickIn, "OurKickIn"),
-    (PlayMode::TheirKickIn, "TheirKickIn"),
-    (PlayMode::OurCornerKick, "OurCornerKick"),
-    (PlayMode::TheirCornerKick, "TheirCornerKick"),
-    (PlayMode::OurGoalKick, "OurGoalKick"),
-    (PlayMode::TheirGoalKick, "TheirGoalKick"),
-    (PlayMode::OurOffside, "OurOffside"),
-    (PlayMode::TheirOffside, "TheirOffside"),
+    (PlayMode::KickIn(Us), "OurKickIn"),
+    (PlayMode::KickIn(Them), "TheirKickIn"),
+    (PlayMode::CornerKick(Us), "OurCornerKick"),
+    (PlayMode::CornerKick(Them), "TheirCornerKick"),
+    (PlayMode::GoalKick(Us), "OurGoalKick"),
+    (PlayMode::GoalKick(Them), "TheirGoalKick"),
+    (PlayMode::Offside(Us), "OurOffside"),
+    (PlayMode::Offside(Them), "TheirOffside"),
     (PlayMode::GameOver, "GameOver"),
-    (PlayMode::OurGoal, "OurGoal"),
-    (PlayMode::TheirGoal, "TheirGoal"),
-    (PlayMode::OurFreeKick, "OurFreeKick"),
-    (PlayMode::TheirFreeKick, "TheirFreeKick"),
-    (PlayMode::OurDirectFreeKick, "OurDirectFreeKick"),
-    (PlayMode::TheirDirectFreeKick, "TheirDirectFreeKick"),
-    (PlayMode::OurPass, "OurPass"),
-    (PlayMode::TheirPass, "TheirPass"),
+    (PlayMode::Goal(Us), "OurGoal"),
+    (PlayMode::Goal(Them), "TheirGoal"),
+    (PlayMode::FreeKick(Us), "OurFreeKick"),
+    (PlayMode::FreeKick(Them), "TheirFreeKick"),
+    (PlayMode::DirectFreeKick(Us), "OurDirectFreeKick"),
+    (PlayMode::DirectFreeKick(Them), "TheirDirectFreeKick"),
+    (PlayMode::Pass(Us), "OurPass"),
+    (PlayMode::Pass(Them), "TheirPass"),
 ];
 
-/// The server's play mode names, in the monitor's index order; `true` where
-/// the mode names the left team.
-const SERVER_MODES: [(&str, Option<bool>); 21] = [
-    ("BeforeKickOff", None),
-    ("KickOff_Left", Some(true)),
-    ("KickOff_Right", Some(false)),
-    ("PlayOn", None),
-    ("KickIn_Left", Some(true)),
-    ("KickIn_Right", Some(false)),
-    ("corner_kick_left", Some(true)),
-    ("corner_kick_right", Some(false)),
-    ("goal_kick_left", Some(true)),
-    ("goal_kick_right", Some(false)),
-    ("offside_left", Some(true)),
-    ("offside_right", Some(false)),
-    ("GameOver", None),
-    ("Goal_Left", Some(true)),
-    ("Goal_Right", Some(false)),
-    ("free_kick_left", Some(true)),
-    ("free_kick_right", Some(false)),
-    ("direct_free_kick_left", Some(true)),
-    ("direct_free_kick_right", Some(false)),
-    ("pass_left", Some(true)),
-    ("pass_right", Some(false)),
-];
+/// The mode named `name` in a setplay file (`OurKickOff`).
+pub fn play_mode_from_name(name: &str) -> Option<PlayMode> {
+    PLAY_MODES.iter().find(|(_, n)| *n == name).map(|(m, _)| *m)
+}
 
-impl PlayMode {
-    /// The mode named `name` in a setplay file (`OurKickOff`).
-    pub fn from_name(name: &str) -> Option<PlayMode> {
-        PLAY_MODES.iter().find(|(_, n)| *n == name).map(|(m, _)| *m)
-    }
-
-    pub fn name(self) -> &'static str {
-        PLAY_MODES
-            .iter()
-            .find(|(m, _)| *m == self)
-            .map_or("?", |(_, n)| n)
-    }
-
-    /// The server's mode name (`KickOff_Left`) seen by a player of the left
-    /// (`we_are_left`) or right team.
-    pub fn from_server(name: &str, we_are_left: bool) -> Option<PlayMode> {
-        let k = SERVER_MODES.iter().position(|(n, _)| *n == name)?;
-        let ours = match SERVER_MODES[k].1 {
-            None => return Some(PLAY_MODES[k].0),
-            Some(left) => left == we_are_left,
-        };
-        // PLAY_MODES lists "Our" before "Their" exactly where SERVER_MODES
-        // lists Left before Right.
-        let left_index = if SERVER_MODES[k].1 == Some(true) {
-            k
-        } else {
-            k - 1
-        };
-        Some(PLAY_MODES[if ours { left_index } else { left_index + 1 }].0)
-    }
-
-    /// Whether the ball is at the centre spot by the rules.
-    pub fn is_kick_off(self) -> bool {
-        matches!(
-            self,
-            PlayMode::BeforeKickOff | PlayMode::OurKickOff | PlayMode::TheirKickOff
-        )
-    }
+/// The name of `mode` in setplay files (`?` for a mode the server may add
+/// that setplays cannot name).
+pub fn play_mode_name(mode: PlayMode) -> &'static str {
+    PLAY_MODES
+        .iter()
+        .find(|(m, _)| *m == mode)
+        .map_or("?", |(_, n)| n)
 }
 
 /// The ball as the agent believes it is.
@@ -258,39 +183,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn server_modes_map_by_side() {
-        assert_eq!(
-            PlayMode::from_server("KickOff_Left", true),
-            Some(PlayMode::OurKickOff)
-        );
-        assert_eq!(
-            PlayMode::from_server("KickOff_Left", false),
-            Some(PlayMode::TheirKickOff)
-        );
-        assert_eq!(
-            PlayMode::from_server("Goal_Right", true),
-            Some(PlayMode::TheirGoal)
-        );
-        assert_eq!(
-            PlayMode::from_server("Goal_Right", false),
-            Some(PlayMode::OurGoal)
-        );
-        assert_eq!(
-            PlayMode::from_server("pass_right", false),
-            Some(PlayMode::OurPass)
-        );
-        assert_eq!(
-            PlayMode::from_server("PlayOn", false),
-            Some(PlayMode::PlayOn)
-        );
-        assert_eq!(
-            PlayMode::from_server("GameOver", true),
-            Some(PlayMode::GameOver)
-        );
-        assert_eq!(PlayMode::from_server("Nonsense", true), None);
+    fn every_mode_has_one_setplay_name() {
+        use crate::protocol::{ServerPlayMode, Side};
         for (m, n) in PLAY_MODES {
-            assert_eq!(PlayMode::from_name(n), Some(m));
-            assert_eq!(m.name(), n);
+            assert_eq!(play_mode_from_name(n), Some(m));
+            assert_eq!(play_mode_name(m), n);
         }
+        // each of the server's modes, seen from either side, is a mode a
+        // setplay can name; "Our" is the side's own
+        for server in ServerPlayMode::ALL {
+            for side in [Side::Left, Side::Right] {
+                let n = play_mode_name(PlayMode::of(server, side));
+                assert_ne!(n, "?", "{server} {side:?}");
+                if server.owner() == Some(side) {
+                    assert!(n.starts_with("Our"), "{server} {side:?}: {n}");
+                }
+            }
+        }
+        assert_eq!(
+            play_mode_name(PlayMode::from_server("pass_right", Side::Right)),
+            "OurPass"
+        );
+        assert_eq!(play_mode_from_name("FreeKickUs"), None);
+        assert_eq!(play_mode_name(PlayMode::Unknown), "?");
     }
 }

@@ -18,7 +18,6 @@ use nalgebra::Point2;
 
 use crate::protocol::{Beam, SayMessage};
 use crate::setplay::bind::BoundSetplay;
-use crate::setplay::view::PlayMode as SetplayMode;
 use crate::skills::kick::KickOrder;
 use crate::skills::walk::{Pose2, WalkCommand};
 use crate::world::game::PlayMode;
@@ -174,7 +173,7 @@ impl Strategy {
         &self,
         world: &World,
         mode: Option<PlayMode>,
-        setplay_mode: Option<SetplayMode>,
+        setplay_mode: Option<PlayMode>,
     ) -> (Order, Option<Beam>) {
         if mode.is_some_and(|m| m.allows_beam()) {
             let beam = world.game.unum.and_then(|u| self.formation.position(u));

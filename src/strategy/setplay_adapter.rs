@@ -3,8 +3,8 @@
 //! (docs/setplays.md, "The executor").
 //!
 //! What the view holds, and why:
-//! - play mode in the setplay's terms (`world::game::PlayMode` maps one to
-//!   one; an unknown mode runs no executor);
+//! - the world's play mode (`world::game::PlayMode`, which setplays name
+//!   `OurKickOff` and so on); an unknown mode runs no executor;
 //! - the ball: at the centre spot in the kick-off modes (the rules hold it
 //!   there, protocol.md §8, and every agent then starts from the same
 //!   point), else the world's estimate;
@@ -28,43 +28,12 @@ use crate::setplay::bind::BoundSetplay;
 use crate::setplay::executor::{Executor, Status, Tick};
 use crate::setplay::sync_message::SyncMessage;
 use crate::setplay::view::{BallView, Opponent, PlayMode, Teammate, WorldView};
-use crate::world::game::{PlayMode as GameMode, Team};
 use crate::world::World;
-
-/// The world's play mode in the setplay's terms (`None`: unknown).
-pub fn setplay_mode(mode: GameMode) -> Option<PlayMode> {
-    use PlayMode as P;
-    use Team::{Them, Us};
-    Some(match mode {
-        GameMode::BeforeKickOff => P::BeforeKickOff,
-        GameMode::PlayOn => P::PlayOn,
-        GameMode::GameOver => P::GameOver,
-        GameMode::KickOff(Us) => P::OurKickOff,
-        GameMode::KickOff(Them) => P::TheirKickOff,
-        GameMode::KickIn(Us) => P::OurKickIn,
-        GameMode::KickIn(Them) => P::TheirKickIn,
-        GameMode::CornerKick(Us) => P::OurCornerKick,
-        GameMode::CornerKick(Them) => P::TheirCornerKick,
-        GameMode::GoalKick(Us) => P::OurGoalKick,
-        GameMode::GoalKick(Them) => P::TheirGoalKick,
-        GameMode::Offside(Us) => P::OurOffside,
-        GameMode::Offside(Them) => P::TheirOffside,
-        GameMode::Goal(Us) => P::OurGoal,
-        GameMode::Goal(Them) => P::TheirGoal,
-        GameMode::FreeKick(Us) => P::OurFreeKick,
-        GameMode::FreeKick(Them) => P::TheirFreeKick,
-        GameMode::DirectFreeKick(Us) => P::OurDirectFreeKick,
-        GameMode::DirectFreeKick(Them) => P::TheirDirectFreeKick,
-        GameMode::Pass(Us) => P::OurPass,
-        GameMode::Pass(Them) => P::TheirPass,
-        GameMode::Unknown => return None,
-    })
-}
 
 /// Modes in which every agent knows where its teammates are meant to be:
 /// the formation's places (kick-offs, and after a goal, when all beam).
 fn shared_places(mode: PlayMode) -> bool {
-    mode.is_kick_off() || matches!(mode, PlayMode::OurGoal | PlayMode::TheirGoal)
+    mode.is_kick_off() || matches!(mode, PlayMode::Goal(_))
 }
 
 /// The ball the setplay sees: the centre spot in the kick-off modes, else
@@ -136,7 +105,7 @@ impl SetplayAdapter {
     /// (side or play mode unknown).
     pub fn tick(&mut self, world: &World) -> Option<SetplayCycle> {
         world.game.side?;
-        let mode = setplay_mode(world.game.play_mode()?)?;
+        let mode = world.game.play_mode().filter(|m| *m != PlayMode::Unknown)?;
         let time = world.game.game_time.unwrap_or(0.0);
         let ball = setplay_ball(world, mode);
         self.fill_teammates(world, mode);
@@ -221,43 +190,6 @@ mod tests {
 
     fn book() -> Vec<BoundSetplay> {
         load_setplays(Path::new("setplays")).unwrap()
-    }
-
-    #[test]
-    fn every_play_mode_maps_and_names_agree() {
-        for name in [
-            "BeforeKickOff",
-            "KickOff_Left",
-            "KickOff_Right",
-            "PlayOn",
-            "KickIn_Left",
-            "KickIn_Right",
-            "corner_kick_left",
-            "corner_kick_right",
-            "goal_kick_left",
-            "goal_kick_right",
-            "offside_left",
-            "offside_right",
-            "GameOver",
-            "Goal_Left",
-            "Goal_Right",
-            "free_kick_left",
-            "free_kick_right",
-            "direct_free_kick_left",
-            "direct_free_kick_right",
-            "pass_left",
-            "pass_right",
-        ] {
-            for (side, left) in [
-                (crate::protocol::Side::Left, true),
-                (crate::protocol::Side::Right, false),
-            ] {
-                let ours = setplay_mode(GameMode::from_server(name, side));
-                assert_eq!(ours, PlayMode::from_server(name, left), "{name} {side:?}");
-                assert!(ours.is_some(), "{name}");
-            }
-        }
-        assert_eq!(setplay_mode(GameMode::Unknown), None);
     }
 
     #[test]

@@ -35,91 +35,12 @@ use crate::agent::connection::codec;
 use crate::protocol::number::{parse_f64, parse_u32};
 use crate::protocol::Side;
 
-/// The server's play modes, in the order of its `play_modes` list
-/// (protocol.md §8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-pub enum PlayMode {
-    BeforeKickOff,
-    KickOffLeft,
-    KickOffRight,
-    PlayOn,
-    KickInLeft,
-    KickInRight,
-    CornerKickLeft,
-    CornerKickRight,
-    GoalKickLeft,
-    GoalKickRight,
-    OffsideLeft,
-    OffsideRight,
-    GameOver,
-    GoalLeft,
-    GoalRight,
-    FreeKickLeft,
-    FreeKickRight,
-    DirectFreeKickLeft,
-    DirectFreeKickRight,
-    PassLeft,
-    PassRight,
-}
+/// The server's play modes by absolute side (`protocol::ServerPlayMode`,
+/// named as the trainer speaks them).
+pub use crate::protocol::ServerPlayMode as PlayMode;
 
+/// The trainer's view of a mode.
 impl PlayMode {
-    pub const ALL: [PlayMode; 21] = [
-        PlayMode::BeforeKickOff,
-        PlayMode::KickOffLeft,
-        PlayMode::KickOffRight,
-        PlayMode::PlayOn,
-        PlayMode::KickInLeft,
-        PlayMode::KickInRight,
-        PlayMode::CornerKickLeft,
-        PlayMode::CornerKickRight,
-        PlayMode::GoalKickLeft,
-        PlayMode::GoalKickRight,
-        PlayMode::OffsideLeft,
-        PlayMode::OffsideRight,
-        PlayMode::GameOver,
-        PlayMode::GoalLeft,
-        PlayMode::GoalRight,
-        PlayMode::FreeKickLeft,
-        PlayMode::FreeKickRight,
-        PlayMode::DirectFreeKickLeft,
-        PlayMode::DirectFreeKickRight,
-        PlayMode::PassLeft,
-        PlayMode::PassRight,
-    ];
-
-    /// The server's name, as in `(playMode NAME)` and the GS perceptor.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlayMode::BeforeKickOff => "BeforeKickOff",
-            PlayMode::KickOffLeft => "KickOff_Left",
-            PlayMode::KickOffRight => "KickOff_Right",
-            PlayMode::PlayOn => "PlayOn",
-            PlayMode::KickInLeft => "KickIn_Left",
-            PlayMode::KickInRight => "KickIn_Right",
-            PlayMode::CornerKickLeft => "corner_kick_left",
-            PlayMode::CornerKickRight => "corner_kick_right",
-            PlayMode::GoalKickLeft => "goal_kick_left",
-            PlayMode::GoalKickRight => "goal_kick_right",
-            PlayMode::OffsideLeft => "offside_left",
-            PlayMode::OffsideRight => "offside_right",
-            PlayMode::GameOver => "GameOver",
-            PlayMode::GoalLeft => "Goal_Left",
-            PlayMode::GoalRight => "Goal_Right",
-            PlayMode::FreeKickLeft => "free_kick_left",
-            PlayMode::FreeKickRight => "free_kick_right",
-            PlayMode::DirectFreeKickLeft => "direct_free_kick_left",
-            PlayMode::DirectFreeKickRight => "direct_free_kick_right",
-            PlayMode::PassLeft => "pass_left",
-            PlayMode::PassRight => "pass_right",
-        }
-    }
-
-    pub fn from_name(name: &[u8]) -> Option<PlayMode> {
-        PlayMode::ALL
-            .into_iter()
-            .find(|m| m.name().as_bytes() == name)
-    }
-
     /// A set piece or stop after which a kick-off attempt is over: the ball
     /// left the field, a foul was called, or the game stopped.
     pub fn ends_attempt(self) -> bool {
@@ -132,12 +53,6 @@ impl PlayMode {
                 | PlayMode::PassLeft
                 | PlayMode::PassRight
         )
-    }
-}
-
-impl fmt::Display for PlayMode {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
     }
 }
 

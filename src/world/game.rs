@@ -7,7 +7,7 @@
 
 use smallvec::SmallVec;
 
-use crate::protocol::{GameStateInfo, Heard, HeardFrom, Side};
+use crate::protocol::{GameStateInfo, Heard, HeardFrom, ServerPlayMode, Side};
 
 /// Which team a set piece or goal belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -41,27 +41,36 @@ pub enum PlayMode {
 impl PlayMode {
     /// The server's absolute name seen by a team playing on `side`.
     pub fn from_server(name: &str, side: Side) -> PlayMode {
-        let (base, owner) = match name.rsplit_once('_') {
-            Some((b, s)) if s.eq_ignore_ascii_case("left") => (b, Some(Side::Left)),
-            Some((b, s)) if s.eq_ignore_ascii_case("right") => (b, Some(Side::Right)),
-            _ => (name, None),
+        ServerPlayMode::from_name(name).map_or(PlayMode::Unknown, |m| PlayMode::of(m, side))
+    }
+
+    /// The server's absolute mode seen by a team playing on `side`.
+    pub fn of(mode: ServerPlayMode, side: Side) -> PlayMode {
+        use ServerPlayMode as S;
+        let team = match mode.owner() {
+            Some(owner) if owner == side => Team::Us,
+            _ => Team::Them,
         };
-        let team = owner.map(|o| if o == side { Team::Us } else { Team::Them });
-        match (base, team) {
-            ("BeforeKickOff", None) => PlayMode::BeforeKickOff,
-            ("PlayOn", None) => PlayMode::PlayOn,
-            ("GameOver", None) => PlayMode::GameOver,
-            ("KickOff", Some(t)) => PlayMode::KickOff(t),
-            ("KickIn", Some(t)) => PlayMode::KickIn(t),
-            ("corner_kick", Some(t)) => PlayMode::CornerKick(t),
-            ("goal_kick", Some(t)) => PlayMode::GoalKick(t),
-            ("offside", Some(t)) => PlayMode::Offside(t),
-            ("Goal", Some(t)) => PlayMode::Goal(t),
-            ("free_kick", Some(t)) => PlayMode::FreeKick(t),
-            ("direct_free_kick", Some(t)) => PlayMode::DirectFreeKick(t),
-            ("pass", Some(t)) => PlayMode::Pass(t),
-            _ => PlayMode::Unknown,
+        match mode {
+            S::BeforeKickOff => PlayMode::BeforeKickOff,
+            S::PlayOn => PlayMode::PlayOn,
+            S::GameOver => PlayMode::GameOver,
+            S::KickOffLeft | S::KickOffRight => PlayMode::KickOff(team),
+            S::KickInLeft | S::KickInRight => PlayMode::KickIn(team),
+            S::CornerKickLeft | S::CornerKickRight => PlayMode::CornerKick(team),
+            S::GoalKickLeft | S::GoalKickRight => PlayMode::GoalKick(team),
+            S::OffsideLeft | S::OffsideRight => PlayMode::Offside(team),
+            S::GoalLeft | S::GoalRight => PlayMode::Goal(team),
+            S::FreeKickLeft | S::FreeKickRight => PlayMode::FreeKick(team),
+            S::DirectFreeKickLeft | S::DirectFreeKickRight => PlayMode::DirectFreeKick(team),
+            S::PassLeft | S::PassRight => PlayMode::Pass(team),
         }
+    }
+
+    /// Whether the ball is at the centre spot by the rules (before and at
+    /// a kick-off).
+    pub fn is_kick_off(self) -> bool {
+        matches!(self, PlayMode::BeforeKickOff | PlayMode::KickOff(_))
     }
 
     /// A short name: `our_kick_off`, `their_kick_in`, `play_on`, ...
