@@ -444,6 +444,12 @@ fn language_errors_name_the_problem_and_line() {
             12,
             "not inside our half",
         ),
+        (
+            r#"<Dribble Relative="Ball" X="1"/>"#,
+            r#"<MoveTo X="-0.2" Y="2" Beam="true"/>"#,
+            12,
+            "body clear of the half-way line (x <= -0.3)",
+        ),
         (r#"Id="7""#, r#"Id="36""#, 1, "from 0 to 35"),
         (
             r#"<TimeInStep Seconds="3"/>"#,

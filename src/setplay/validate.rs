@@ -211,12 +211,15 @@ fn check_positions(
                 step.name
             );
             if let Action::MoveTo { at, beam: true, .. } = &ra.action {
-                // Beaming is into our own half only; x = 0 is pushed back
-                // too (protocol.md §8).
-                if let Some((x, y)) = locate(at).filter(|(x, _)| *x >= 0.0) {
+                // Beaming is into our own half only, with the body clear
+                // of the half-way line: the server moves a player whose
+                // body reaches over it (field::BEAM_OWN_HALF_MARGIN_M, the
+                // same limit strategy::legal_beam holds beams to).
+                let limit = -field::BEAM_OWN_HALF_MARGIN_M;
+                if let Some((x, y)) = locate(at).filter(|(x, _)| *x > limit) {
                     return Err(blame(
                         at,
-                        format!("{what} beams to ({x:.2}, {y:.2}), not inside our half (x < 0): the server moves it back (protocol.md §8)"),
+                        format!("{what} beams to ({x:.2}, {y:.2}), not inside our half with the body clear of the half-way line (x <= {limit}): the server moves it back (protocol.md §8)"),
                     ));
                 }
             }
