@@ -13,6 +13,11 @@
 //! localization has a good camera pose ([`Body::correct_orientation`]).
 //! Integrating angular rate through a fall or get-up stays right, which a
 //! pure accelerometer tilt would not.
+//!
+//! Both perceptors report in the scene's body frame (+x right, +y forward,
+//! +z up; the recordings show it, `../shared/docs/protocol.md` §4 does not
+//! say so): [`from_rsg`] turns each reading into the torso frame (+x
+//! forward, +y left) before anything else sees it.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
