@@ -12,7 +12,7 @@ use crate::setplay::bind::BoundSetplay;
 use crate::skills::getup::{GetUp, GetUpInput, GetUpMotions, GetUpParams, Posture};
 use crate::skills::joint_control::{JointControlGains, JointController, CYCLE};
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Motion, PlayerStep};
-use crate::skills::kick::{KickBehaviour, KickParameterSet, KickSkill, LongKickMotion};
+use crate::skills::kick::{KickBehaviour, KickOrder, KickParameterSet, KickSkill, LongKickMotion};
 use crate::skills::pose::LegPoseParams;
 use crate::skills::stand::StandPose;
 use crate::skills::walk::{
@@ -53,6 +53,9 @@ pub struct Brain {
     /// fell when switched straight from the crouch to the stand targets.
     rise_time: f64,
     kick: KickBehaviour,
+    /// The kick order the kick behaviour last ran: a kick under way
+    /// finishes with it whatever strategy orders meanwhile.
+    last_kick: Option<KickOrder>,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -137,6 +140,7 @@ impl Brain {
             rise_time: 2.0
                 * LegPoseParams::builtin_crouch().map_or(0.5, |p| p.transition.max(CYCLE)),
             kick,
+            last_kick: None,
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -357,6 +361,10 @@ impl Brain {
             decision.order = order;
         }
         let Decision { order, beam, say } = decision;
+        let order = finishing_kick(order, self.kick.kicking(), self.last_kick);
+        if let Order::Kick(k) = order {
+            self.last_kick = Some(k);
+        }
         // Fall handling (skills::getup): while falling or lying, the
         // get-up's targets override every skill's; the walk stands meanwhile
         // so that it starts from standing afterwards. An Order::Fall (get-up
@@ -389,6 +397,19 @@ impl Brain {
         }
         self.action.say = say;
         self.action.encode(self.robot_type, out);
+    }
+}
+
+/// This cycle's order: `order`, unless a kick is under way (`kicking`) and
+/// the order is no longer a kick: then the kick under way (`last`) goes on
+/// to its end. A kick cut off mid-swing leaves the robot on one leg (the
+/// nearest-player choice of normal play can flip at any cycle). Fall
+/// handling still overrides it.
+fn finishing_kick(order: Order, kicking: bool, last: Option<KickOrder>) -> Order {
+    match (order, last) {
+        (Order::Kick(_), _) => order,
+        (_, Some(k)) if kicking => Order::Kick(k),
+        _ => order,
     }
 }
 
@@ -563,6 +584,23 @@ fn fall_pose(stand: &StandPose, direction: FallDirection) -> Joints<Option<f64>>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_kick_under_way_outlasts_a_changed_order() {
+        let k = KickOrder::parse("long@10").unwrap();
+        let other = KickOrder::parse("pass:3").unwrap();
+        // under way: the old kick goes on, whatever the new order
+        assert_eq!(finishing_kick(Order::Stand, true, Some(k)), Order::Kick(k));
+        assert_eq!(finishing_kick(Order::Crouch, true, Some(k)), Order::Kick(k));
+        // a new kick order is taken as it is
+        assert_eq!(
+            finishing_kick(Order::Kick(other), true, Some(k)),
+            Order::Kick(other)
+        );
+        // not kicking: the order as given
+        assert_eq!(finishing_kick(Order::Stand, false, Some(k)), Order::Stand);
+        assert_eq!(finishing_kick(Order::Stand, true, None), Order::Stand);
+    }
     use crate::protocol::parse;
 
     fn brain() -> Brain {

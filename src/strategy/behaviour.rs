@@ -1,13 +1,12 @@
-//! Ball behaviours for as long as kicks do not exist: walking to the
-//! approach pose behind the ball for a wanted direction (what a kick would
-//! start from), dribbling by walking through the ball, and, in normal play,
-//! the player nearest the ball walking to it. Each is a clearly named
-//! approach-only behaviour: nothing here kicks.
+//! Ball behaviours: in normal play the player nearest the ball shoots at
+//! the opponent goal (the kick skill's long kick, which walks its own
+//! approach); and the walk-only ones, walking to the approach pose behind
+//! the ball for a wanted direction and dribbling by walking through the
+//! ball, for when a kick is not wanted (`nearest_kicks = false`).
 //!
 //! Why the approach pose: a kick is taken from behind the ball on the line
 //! to its target, facing the target (thesis §4.4: the kick skill's own
-//! approach tolerances, which a setplay's `Approach` deltas widen). Walking
-//! there is the part of a kick that exists today.
+//! approach tolerances, which a setplay's `Approach` deltas widen).
 
 use std::path::Path;
 
@@ -17,6 +16,7 @@ use serde::Deserialize;
 use super::Order;
 use crate::data_file::{load_checked, parse_checked, ConfigError, Validate};
 use crate::setplay::roles::GOALIE;
+use crate::skills::kick::{KickKind, KickOrder};
 use crate::skills::walk::Pose2;
 use crate::world::World;
 
@@ -30,8 +30,11 @@ pub struct BehaviourParams {
     pub dribble_push: f64,
     /// Dribble: "behind the ball" within this of the line, m.
     pub dribble_lane: f64,
-    /// Normal play: the nearest player walks to the ball.
+    /// Normal play: the nearest player goes to the ball.
     pub nearest_walks_to_ball: bool,
+    /// ... and shoots at the opponent goal (else it only walks to the
+    /// approach pose).
+    pub nearest_kicks: bool,
 }
 
 /// The built-in copy of `params/behaviour.toml`.
@@ -81,7 +84,18 @@ fn kick_direction(ball: Point2<f64>, target: Point2<f64>) -> Vector2<f64> {
     }
 }
 
-/// Approach only, no kick (normal play's nearest player): walk to the pose behind `ball`
+/// Shoot: the long kick from `ball` toward `target` (team frame); the kick
+/// skill walks its own approach to the ball and kicks.
+pub fn shoot(ball: Point2<f64>, target: Point2<f64>) -> Order {
+    let u = kick_direction(ball, target);
+    Order::Kick(KickOrder {
+        kind: KickKind::Long,
+        direction: u.y.atan2(u.x),
+        approach: [0.0; 8],
+    })
+}
+
+/// Approach only, no kick: walk to the pose behind `ball`
 /// for kicking it towards `target`, walking around the ball on the way.
 pub fn approach_ball_for_kick(
     ball: Point2<f64>,
@@ -156,6 +170,21 @@ mod tests {
         let unknown = format!("{DEFAULT_BEHAVIOUR_TOML}\nkick = true\n");
         let e = BehaviourParams::parse(Path::new("b.toml"), &unknown).unwrap_err();
         assert!(e.to_string().contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn a_shot_kicks_long_toward_the_target() {
+        let Order::Kick(k) = shoot(Point2::new(5.0, 3.0), Point2::new(15.0, 0.0)) else {
+            panic!("not a kick")
+        };
+        assert_eq!(k.kind, KickKind::Long);
+        assert!((k.direction - (-3.0f64).atan2(10.0)).abs() < 1e-12, "{k:?}");
+        assert_eq!(k.approach, [0.0; 8]);
+        // on the target itself: toward the opponent goal
+        let Order::Kick(k) = shoot(Point2::new(15.0, 0.0), Point2::new(15.0, 0.0)) else {
+            panic!("not a kick")
+        };
+        assert_eq!(k.direction, 0.0);
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //!
 //! One concept a file: [`formation`] (kick-off places), [`setplay_adapter`]
 //! (the setplay executor fed from the world), [`setplay_orders`] (its
-//! orders as ours), [`behaviour`] (ball behaviours until kicks exist).
+//! orders as ours), [`behaviour`] (ball behaviours: the shot, walk-only
+//! approaches).
 
 pub mod behaviour;
 pub mod formation;
@@ -133,8 +134,9 @@ impl Strategy {
 
     /// This cycle's decision: the running setplay's order if it gives one;
     /// else normal play: beam to the formation's kick-off place in a beam
-    /// mode, the nearest player walks to the ball in play-on
-    /// ([`behaviour::nearest_to_ball`]), the others stand. Beams go once
+    /// mode, the nearest player shoots at the goal in play-on
+    /// ([`behaviour::nearest_to_ball`], [`behaviour::shoot`]), the others
+    /// stand. Beams go once
     /// each time a beam mode begins (again only if the target moves), and
     /// only when the side is known.
     pub fn decide(&mut self, world: &World) -> Decision {
@@ -186,10 +188,12 @@ impl Strategy {
             if let Some(ball) = ball {
                 if world.ball.known() && behaviour::nearest_to_ball(world, ball) {
                     let goal = Point2::new(field::HALF_LENGTH, 0.0);
-                    return (
-                        behaviour::approach_ball_for_kick(ball, goal, &self.behaviour),
-                        None,
-                    );
+                    let order = if self.behaviour.nearest_kicks {
+                        behaviour::shoot(ball, goal)
+                    } else {
+                        behaviour::approach_ball_for_kick(ball, goal, &self.behaviour)
+                    };
+                    return (order, None);
                 }
             }
         }
@@ -291,6 +295,55 @@ mod tests {
         w.update(&parse(b"(GS (t 0.00) (pm PlayOn))").unwrap());
         // not localized: nobody walks to the ball
         assert_eq!(s.decide(&w).order, Order::Stand);
+    }
+
+    /// A lone player 7 beamed to (-1, 0) facing the goal, then in PlayOn
+    /// seeing the ball about 1 m ahead.
+    fn lone_player_seeing_the_ball(behaviour: BehaviourParams) -> (Strategy, World) {
+        let s = Strategy::new(BeamFormation::builtin()).with_behaviour(behaviour);
+        let mut w = World::new(WorldConfig::default());
+        let first = b"(time (now 1.00))(GS (unum 7) (team left) (t 0.00) (pm BeforeKickOff))";
+        w.update(&parse(first).unwrap());
+        w.beamed(-1.0, 0.0, 0.0);
+        for t in ["1.02", "1.04", "1.06"] {
+            let m = format!("(time (now {t}))(GS (t 0.00) (pm BeforeKickOff))");
+            w.update(&parse(m.as_bytes()).unwrap());
+        }
+        for t in ["1.08", "1.10", "1.12"] {
+            let m = format!("(time (now {t}))(GS (t 0.10) (pm PlayOn))(See (B (pol 1.2 0 -20)))");
+            w.update(&parse(m.as_bytes()).unwrap());
+        }
+        (s, w)
+    }
+
+    #[test]
+    fn in_play_on_the_nearest_player_shoots_at_the_goal() {
+        let (mut s, w) = lone_player_seeing_the_ball(BehaviourParams::builtin());
+        let ball = w.ball.position().expect("the ball is seen");
+        assert!(ball.x > -0.5 && ball.x < 1.0, "{ball:?}");
+        let Order::Kick(k) = s.decide(&w).order else {
+            panic!("not a kick: {:?}", s.decide(&w).order)
+        };
+        assert_eq!(k.kind, crate::skills::kick::KickKind::Long);
+        let want = (-ball.y).atan2(field::HALF_LENGTH - ball.x);
+        assert!((k.direction - want).abs() < 1e-9, "{k:?} vs {want}");
+        // without kicks it walks to the approach pose behind the ball
+        let walk_only = BehaviourParams {
+            nearest_kicks: false,
+            ..BehaviourParams::builtin()
+        };
+        let (mut s, w) = lone_player_seeing_the_ball(walk_only);
+        assert!(
+            matches!(
+                s.decide(&w).order,
+                Order::WalkTo {
+                    avoid_ball: Some(_),
+                    ..
+                }
+            ),
+            "{:?}",
+            s.decide(&w).order
+        );
     }
 
     #[test]
