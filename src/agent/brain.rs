@@ -56,6 +56,8 @@ pub struct Brain {
     /// The kick order the kick behaviour last ran: a kick under way
     /// finishes with it whatever strategy orders meanwhile.
     last_kick: Option<KickOrder>,
+    /// Last cycle's order (its kind's changes are logged at debug).
+    last_order: Order,
     strategy: Strategy,
     action: Action,
     /// A fixed order that replaces strategy's (scripted skill tests).
@@ -141,6 +143,7 @@ impl Brain {
                 * LegPoseParams::builtin_crouch().map_or(0.5, |p| p.transition.max(CYCLE)),
             kick,
             last_kick: None,
+            last_order: Order::Stand,
             strategy: Strategy::new(formation),
             action: Action::default(),
             scripted: None,
@@ -362,6 +365,10 @@ impl Brain {
         }
         let Decision { order, beam, say } = decision;
         let order = finishing_kick(order, self.kick.kicking(), self.last_kick);
+        if std::mem::discriminant(&order) != std::mem::discriminant(&self.last_order) {
+            tracing::debug!(time = self.world.time, ?order, "order");
+        }
+        self.last_order = order;
         if let Order::Kick(k) = order {
             self.last_kick = Some(k);
         }

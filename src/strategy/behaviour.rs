@@ -35,6 +35,14 @@ pub struct BehaviourParams {
     /// ... and shoots at the opponent goal (else it only walks to the
     /// approach pose).
     pub nearest_kicks: bool,
+    /// A shot: walk (around the ball) to this far behind it on the line to
+    /// the target, then the kick skill takes over, m (its bench starts
+    /// 0.5 m behind the ball).
+    pub shot_from: f64,
+    /// ... taking over within this of that line, m, and this of the
+    /// heading to the target, deg.
+    pub shot_lane: f64,
+    pub shot_heading_deg: f64,
 }
 
 /// The built-in copy of `params/behaviour.toml`.
@@ -63,10 +71,18 @@ impl Validate for BehaviourParams {
             ("approach_distance", self.approach_distance),
             ("dribble_push", self.dribble_push),
             ("dribble_lane", self.dribble_lane),
+            ("shot_from", self.shot_from),
+            ("shot_lane", self.shot_lane),
         ] {
             if !(v.is_finite() && v > 0.0 && v < 2.0) {
                 return Err(format!("{name} = {v}: expected 0 < {name} < 2 m"));
             }
+        }
+        if !(self.shot_heading_deg > 0.0 && self.shot_heading_deg <= 90.0) {
+            return Err(format!(
+                "shot_heading_deg = {}: expected 0 < shot_heading_deg <= 90",
+                self.shot_heading_deg
+            ));
         }
         Ok(())
     }
@@ -84,13 +100,50 @@ fn kick_direction(ball: Point2<f64>, target: Point2<f64>) -> Vector2<f64> {
     }
 }
 
-/// Shoot: the long kick from `ball` toward `target` (team frame); the kick
-/// skill walks its own approach to the ball and kicks.
-pub fn shoot(ball: Point2<f64>, target: Point2<f64>) -> Order {
+/// Shoot at `target` (team frame): walk around the ball to the place
+/// [`BehaviourParams::shot_from`] behind it on the line to the target, then
+/// the long kick, whose own approach and tolerances (thesis §4.4) place the
+/// foot. Why the hand-over: the kick skill's approach walks straight at the
+/// ball from where it starts, made for a start behind it (live, a player
+/// beside the ball pushed it along and fell over it). `shooting` (last
+/// cycle's shot was the kick) keeps the kick while the ball stays within
+/// `shot_from + 0.5` m: the kick's own approach moves the robot out of the
+/// hand-over window, and flipping between the two walks tipped robots over.
+pub fn shoot(
+    ball: Point2<f64>,
+    target: Point2<f64>,
+    own: Option<Pose2>,
+    shooting: bool,
+    params: &BehaviourParams,
+) -> Order {
     let u = kick_direction(ball, target);
+    let direction = u.y.atan2(u.x);
+    let ready = own.is_some_and(|p| {
+        let r = p.position() - ball;
+        let along = r.dot(&u);
+        let lateral = (u.x * r.y - u.y * r.x).abs();
+        let heading_error = (p.heading - direction + std::f64::consts::PI)
+            .rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        // about shot_from behind it: nearer, the kick's approach walks
+        // into the ball (live: a passer 0.23 m behind pushed it and fell)
+        along < -(params.shot_from - 0.15)
+            && along > -(params.shot_from + 0.3)
+            && lateral < params.shot_lane
+            && heading_error.abs() < params.shot_heading_deg.to_radians()
+    });
+    let keep =
+        shooting && own.is_some_and(|p| (p.position() - ball).norm() < params.shot_from + 0.5);
+    if !(ready || keep) {
+        let at = ball - u * params.shot_from;
+        return Order::WalkTo {
+            target: Pose2::new(at.x, at.y, direction),
+            avoid_ball: Some(ball),
+        };
+    }
     Order::Kick(KickOrder {
         kind: KickKind::Long,
-        direction: u.y.atan2(u.x),
+        direction,
         approach: [0.0; 8],
     })
 }
@@ -173,18 +226,70 @@ mod tests {
     }
 
     #[test]
-    fn a_shot_kicks_long_toward_the_target() {
-        let Order::Kick(k) = shoot(Point2::new(5.0, 3.0), Point2::new(15.0, 0.0)) else {
+    fn a_shot_walks_behind_the_ball_then_kicks_long_toward_the_target() {
+        let p = BehaviourParams::builtin();
+        let ball = Point2::new(5.0, 3.0);
+        let goal = Point2::new(15.0, 0.0);
+        let direction = (-3.0f64).atan2(10.0);
+        let u = Vector2::new(direction.cos(), direction.sin());
+        // beside the ball: walk around it to the place behind it
+        let beside = Pose2::new(5.0, 3.4, 0.0);
+        let Order::WalkTo { target, avoid_ball } = shoot(ball, goal, Some(beside), false, &p)
+        else {
+            panic!("not a walk")
+        };
+        assert_eq!(avoid_ball, Some(ball));
+        assert!((target.position() - (ball - u * p.shot_from)).norm() < 1e-9);
+        assert!((target.heading - direction).abs() < 1e-12);
+        // unknown pose: walk as well
+        assert!(matches!(
+            shoot(ball, goal, None, false, &p),
+            Order::WalkTo { .. }
+        ));
+        // behind it, facing the goal: the long kick toward the goal
+        let at = ball - u * p.shot_from;
+        let behind = Pose2::new(at.x, at.y, direction + 0.1);
+        let Order::Kick(k) = shoot(ball, goal, Some(behind), false, &p) else {
             panic!("not a kick")
         };
         assert_eq!(k.kind, KickKind::Long);
-        assert!((k.direction - (-3.0f64).atan2(10.0)).abs() < 1e-12, "{k:?}");
+        assert!((k.direction - direction).abs() < 1e-12, "{k:?}");
         assert_eq!(k.approach, [0.0; 8]);
-        // on the target itself: toward the opponent goal
-        let Order::Kick(k) = shoot(Point2::new(15.0, 0.0), Point2::new(15.0, 0.0)) else {
-            panic!("not a kick")
-        };
-        assert_eq!(k.direction, 0.0);
+        // right behind it (the kick-off's passer): step back first
+        let close = ball - u * 0.23;
+        let close = Pose2::new(close.x, close.y, direction);
+        assert!(matches!(
+            shoot(ball, goal, Some(close), false, &p),
+            Order::WalkTo { .. }
+        ));
+        // behind it but facing away: walk (turn) first
+        let turned = Pose2::new(at.x, at.y, direction + 2.0);
+        assert!(matches!(
+            shoot(ball, goal, Some(turned), false, &p),
+            Order::WalkTo { .. }
+        ));
+        // in front of the ball: walk around it
+        let front = ball + u * p.shot_from;
+        let front = Pose2::new(front.x, front.y, direction);
+        assert!(matches!(
+            shoot(ball, goal, Some(front), false, &p),
+            Order::WalkTo { .. }
+        ));
+        // once kicking, the kick's own approach goes on near the ball (even
+        // right behind it or beside it), not once the ball is far
+        assert!(matches!(
+            shoot(ball, goal, Some(close), true, &p),
+            Order::Kick(_)
+        ));
+        assert!(matches!(
+            shoot(ball, goal, Some(beside), true, &p),
+            Order::Kick(_)
+        ));
+        let far = Pose2::new(ball.x - 2.0, ball.y, 0.0);
+        assert!(matches!(
+            shoot(ball, goal, Some(far), true, &p),
+            Order::WalkTo { .. }
+        ));
     }
 
     #[test]

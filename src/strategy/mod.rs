@@ -103,6 +103,9 @@ pub struct Strategy {
     setplays: Option<SetplayAdapter>,
     /// The beam mode in which this player last beamed, and where to.
     beamed: Option<(PlayMode, Beam)>,
+    /// Last cycle's shot was the kick (not the walk to behind the ball):
+    /// the hand-over's hysteresis ([`behaviour::shoot`]).
+    shooting: bool,
 }
 
 impl Strategy {
@@ -112,6 +115,7 @@ impl Strategy {
             behaviour: BehaviourParams::builtin(),
             setplays: None,
             beamed: None,
+            shooting: false,
         }
     }
 
@@ -172,11 +176,12 @@ impl Strategy {
     }
 
     fn normal_play(
-        &self,
+        &mut self,
         world: &World,
         mode: Option<PlayMode>,
         setplay_mode: Option<PlayMode>,
     ) -> (Order, Option<Beam>) {
+        let shooting = std::mem::take(&mut self.shooting);
         if mode.is_some_and(|m| m.allows_beam()) {
             let beam = world.game.unum.and_then(|u| self.formation.position(u));
             return (Order::Stand, beam);
@@ -189,7 +194,15 @@ impl Strategy {
                 if world.ball.known() && behaviour::nearest_to_ball(world, ball) {
                     let goal = Point2::new(field::HALF_LENGTH, 0.0);
                     let order = if self.behaviour.nearest_kicks {
-                        behaviour::shoot(ball, goal)
+                        let shot = behaviour::shoot(
+                            ball,
+                            goal,
+                            own_pose(world),
+                            shooting,
+                            &self.behaviour,
+                        );
+                        self.shooting = matches!(shot, Order::Kick(_));
+                        shot
                     } else {
                         behaviour::approach_ball_for_kick(ball, goal, &self.behaviour)
                     };
@@ -298,8 +311,8 @@ mod tests {
     }
 
     /// A lone player 7 beamed to (-1, 0) facing the goal, then in PlayOn
-    /// seeing the ball about 1 m ahead.
-    fn lone_player_seeing_the_ball(behaviour: BehaviourParams) -> (Strategy, World) {
+    /// seeing the ball straight ahead at `(pol r 0 v)`.
+    fn lone_player_seeing_the_ball(behaviour: BehaviourParams, pol: &str) -> (Strategy, World) {
         let s = Strategy::new(BeamFormation::builtin()).with_behaviour(behaviour);
         let mut w = World::new(WorldConfig::default());
         let first = b"(time (now 1.00))(GS (unum 7) (team left) (t 0.00) (pm BeforeKickOff))";
@@ -310,7 +323,7 @@ mod tests {
             w.update(&parse(m.as_bytes()).unwrap());
         }
         for t in ["1.08", "1.10", "1.12"] {
-            let m = format!("(time (now {t}))(GS (t 0.10) (pm PlayOn))(See (B (pol 1.2 0 -20)))");
+            let m = format!("(time (now {t}))(GS (t 0.10) (pm PlayOn))(See (B (pol {pol})))");
             w.update(&parse(m.as_bytes()).unwrap());
         }
         (s, w)
@@ -318,32 +331,46 @@ mod tests {
 
     #[test]
     fn in_play_on_the_nearest_player_shoots_at_the_goal() {
-        let (mut s, w) = lone_player_seeing_the_ball(BehaviourParams::builtin());
+        let goal = Point2::new(field::HALF_LENGTH, 0.0);
+        let shooter = BehaviourParams {
+            nearest_kicks: true,
+            ..BehaviourParams::builtin()
+        };
+        // the ball 1.2 m ahead: walk around to behind it first
+        let (mut s, w) = lone_player_seeing_the_ball(shooter, "1.3 0 -20");
         let ball = w.ball.position().expect("the ball is seen");
-        assert!(ball.x > -0.5 && ball.x < 1.0, "{ball:?}");
+        assert!(
+            ball.x > -0.2 && ball.x < 0.5 && ball.y.abs() < 0.05,
+            "{ball:?}"
+        );
+        let Order::WalkTo { target, avoid_ball } = s.decide(&w).order else {
+            panic!("not a walk: {:?}", s.decide(&w).order)
+        };
+        assert!(avoid_ball.is_some());
+        assert!(
+            (target.x - (ball.x - s.behaviour.shot_from)).abs() < 0.05,
+            "{target:?}"
+        );
+        // the ball 0.5-0.6 m ahead (the kick bench's start): the long kick
+        let (mut s, w) = lone_player_seeing_the_ball(shooter, "0.7 0 -40");
+        let ball = w.ball.position().expect("the ball is seen");
+        assert!(ball.x > -0.6 && ball.x < -0.3, "{ball:?}");
         let Order::Kick(k) = s.decide(&w).order else {
             panic!("not a kick: {:?}", s.decide(&w).order)
         };
         assert_eq!(k.kind, crate::skills::kick::KickKind::Long);
-        let want = (-ball.y).atan2(field::HALF_LENGTH - ball.x);
+        let want = (goal.y - ball.y).atan2(goal.x - ball.x);
         assert!((k.direction - want).abs() < 1e-9, "{k:?} vs {want}");
         // without kicks it walks to the approach pose behind the ball
         let walk_only = BehaviourParams {
             nearest_kicks: false,
             ..BehaviourParams::builtin()
         };
-        let (mut s, w) = lone_player_seeing_the_ball(walk_only);
-        assert!(
-            matches!(
-                s.decide(&w).order,
-                Order::WalkTo {
-                    avoid_ball: Some(_),
-                    ..
-                }
-            ),
-            "{:?}",
-            s.decide(&w).order
-        );
+        let (mut s, w) = lone_player_seeing_the_ball(walk_only, "0.7 0 -40");
+        let Order::WalkTo { target, .. } = s.decide(&w).order else {
+            panic!("{:?}", s.decide(&w).order)
+        };
+        assert!((target.x - (ball.x - s.behaviour.approach_distance)).abs() < 0.05);
     }
 
     #[test]
