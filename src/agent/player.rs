@@ -2,7 +2,7 @@
 //! connection ends (protocol.md §3).
 //!
 //! The loop owns the socket and nothing else: each message is parsed
-//! ([`crate::protocol::parse`]), folded into the player's state and answered
+//! ([`crate::protocol::parse()`]), folded into the player's state and answered
 //! with the action the layers below compute. A malformed message is counted,
 //! logged and answered from the last good state, so a sync-mode server never
 //! waits on us.

@@ -1,4 +1,4 @@
-//! What one server message says, typed: the output of [`super::parse`].
+//! What one server message says, typed: the output of [`super::parse()`].
 //!
 //! Units are converted at the border: angles in radians, angular velocities
 //! in rad/s, distances in metres. Strings (team names, heard messages) borrow
