@@ -192,7 +192,12 @@ pub fn dribble_by_walking_through(
 /// Whether this player is the one nearest `ball` among itself and the
 /// teammates it sees (the goalie never is; ties go to the lower unum). Each
 /// agent judges on its own view, so two may both think so for a while.
-pub fn nearest_to_ball(world: &World, ball: Point2<f64>) -> bool {
+/// `holding`: this player was the nearest last cycle, and stays so until a
+/// teammate is [`NEAREST_HYSTERESIS_M`] nearer. Fallen teammates count: one
+/// that fell at the ball is up again in a second or two, and a player that
+/// darted in meanwhile only started and stopped its walk (live, such a
+/// player walked a second at a time and fell over).
+pub fn nearest_to_ball(world: &World, ball: Point2<f64>, holding: bool) -> bool {
     let (Some(me), Some(pos)) = (world.game.unum, world.torso_position()) else {
         return false;
     };
@@ -200,15 +205,20 @@ pub fn nearest_to_ball(world: &World, ball: Point2<f64>) -> bool {
         return false;
     }
     let mine = (Point2::new(pos.x, pos.y) - ball).norm();
+    let margin = if holding { NEAREST_HYSTERESIS_M } else { 0.0 };
     !world
         .players
         .teammates()
-        .filter(|t| t.unum != GOALIE && t.unum != me && !t.fallen)
+        .filter(|t| t.unum != GOALIE && t.unum != me)
         .any(|t| {
-            let d = (Point2::new(t.pos.x, t.pos.y) - ball).norm();
+            let d = (Point2::new(t.pos.x, t.pos.y) - ball).norm() + margin;
             d < mine || (d == mine && t.unum < me)
         })
 }
+
+/// How much nearer the ball a teammate must be to take it over from the
+/// player that has it, m.
+pub const NEAREST_HYSTERESIS_M: f64 = 0.3;
 
 #[cfg(test)]
 mod tests {

@@ -106,6 +106,9 @@ pub struct Strategy {
     /// Last cycle's shot was the kick (not the walk to behind the ball):
     /// the hand-over's hysteresis ([`behaviour::shoot`]).
     shooting: bool,
+    /// Last cycle this player was the one nearest the ball (its hysteresis,
+    /// [`behaviour::nearest_to_ball`]).
+    nearest: bool,
 }
 
 impl Strategy {
@@ -116,6 +119,7 @@ impl Strategy {
             setplays: None,
             beamed: None,
             shooting: false,
+            nearest: false,
         }
     }
 
@@ -182,6 +186,7 @@ impl Strategy {
         setplay_mode: Option<PlayMode>,
     ) -> (Order, Option<Beam>) {
         let shooting = std::mem::take(&mut self.shooting);
+        let holding = std::mem::take(&mut self.nearest);
         if mode.is_some_and(|m| m.allows_beam()) {
             let beam = world.game.unum.and_then(|u| self.formation.position(u));
             return (Order::Stand, beam);
@@ -191,7 +196,8 @@ impl Strategy {
                 .map(|m| setplay_adapter::setplay_ball(world, m).pos)
                 .or_else(|| world.ball.position().map(|p| Point2::new(p.x, p.y)));
             if let Some(ball) = ball {
-                if world.ball.known() && behaviour::nearest_to_ball(world, ball) {
+                if world.ball.known() && behaviour::nearest_to_ball(world, ball, holding) {
+                    self.nearest = true;
                     let goal = Point2::new(field::HALF_LENGTH, 0.0);
                     let order = if self.behaviour.nearest_kicks {
                         let shot = behaviour::shoot(
@@ -314,7 +320,10 @@ mod tests {
     /// seeing the ball straight ahead at `(pol r 0 v)`.
     fn lone_player_seeing_the_ball(behaviour: BehaviourParams, pol: &str) -> (Strategy, World) {
         let s = Strategy::new(BeamFormation::builtin()).with_behaviour(behaviour);
-        let mut w = World::new(WorldConfig::default());
+        let mut w = World::new(WorldConfig {
+            team_name: Some("nao3d".to_owned()),
+            ..WorldConfig::default()
+        });
         let first = b"(time (now 1.00))(GS (unum 7) (team left) (t 0.00) (pm BeforeKickOff))";
         w.update(&parse(first).unwrap());
         w.beamed(-1.0, 0.0, 0.0);
@@ -371,6 +380,50 @@ mod tests {
             panic!("{:?}", s.decide(&w).order)
         };
         assert!((target.x - (ball.x - s.behaviour.approach_distance)).abs() < 0.05);
+    }
+
+    #[test]
+    fn the_player_at_the_ball_keeps_it_until_a_teammate_is_clearly_nearer() {
+        let (mut s, mut w) = lone_player_seeing_the_ball(BehaviourParams::builtin(), "0.7 0 -40");
+        assert!(
+            matches!(s.decide(&w).order, Order::WalkTo { .. }),
+            "nearest alone"
+        );
+        // teammate 8 comes a little nearer the ball than this player
+        let mate = |d: f64, bearing: f64| {
+            format!(
+                "(time (now 1.14))(GS (t 0.16) (pm PlayOn))(See (B (pol 0.7 0 -40)) \
+                 (P (team nao3d) (id 8) (head (pol {d} {bearing} 0))))"
+            )
+        };
+        w.update(&parse(mate(0.75, -35.0).as_bytes()).unwrap());
+        let t = w
+            .players
+            .teammates()
+            .find(|t| t.unum == 8)
+            .expect("teammate 8 seen");
+        let ball = w.ball.position().unwrap();
+        let theirs = (t.pos.x - ball.x).hypot(t.pos.y - ball.y);
+        let own = w.torso_position().unwrap();
+        let mine = (own.x - ball.x).hypot(own.y - ball.y);
+        assert!(
+            theirs < mine && theirs > mine - behaviour::NEAREST_HYSTERESIS_M,
+            "{theirs} {mine}"
+        );
+        // this player keeps the ball ...
+        assert!(matches!(s.decide(&w).order, Order::WalkTo { .. }));
+        // ... which a player that did not have it would leave to 8
+        let (mut fresh, _) = lone_player_seeing_the_ball(BehaviourParams::builtin(), "0.7 0 -40");
+        assert_eq!(fresh.decide(&w).order, Order::Stand);
+        // a teammate much nearer takes it over
+        w.update(&parse(mate(0.6, 0.0).as_bytes()).unwrap());
+        let t = w.players.teammates().find(|t| t.unum == 8).unwrap();
+        let theirs = (t.pos.x - ball.x).hypot(t.pos.y - ball.y);
+        assert!(
+            theirs < mine - behaviour::NEAREST_HYSTERESIS_M,
+            "{theirs} {mine}"
+        );
+        assert_eq!(s.decide(&w).order, Order::Stand);
     }
 
     #[test]
