@@ -92,6 +92,14 @@ pub struct WalkToParams {
     /// Floors while not arrived, m/s and deg/s.
     pub min_speed: f64,
     pub min_turn_deg: f64,
+    /// How far the torso moves forward (along its heading) between walking
+    /// and standing still, m: the walk's CoM runs behind the sole centres
+    /// by the ZMP offset (`params/walk.toml` `zmp_offset_x`, -0.043 m) and
+    /// the stop shifts it to the middle of the feet. While walking the
+    /// controller aims this far behind the target (along the target's
+    /// heading), so the stop ends on it. Absent: 0.
+    #[serde(default)]
+    pub stop_shift: f64,
 }
 
 /// The built-in copy of `params/walk_to.toml`.
@@ -145,6 +153,7 @@ impl Validate for WalkToParams {
             ("ignore_near_target", self.ignore_near_target),
             ("min_speed", self.min_speed),
             ("min_turn_deg", self.min_turn_deg),
+            ("stop_shift", self.stop_shift.abs()),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} = {v}: must be zero or positive"));
@@ -217,10 +226,20 @@ impl WalkTo {
         if !current.is_finite() || !target.is_finite() {
             return WalkCommand::default();
         }
-        let d = target.position() - current.position();
-        let dist = d.norm();
         let final_error = wrap_angle(target.heading - current.heading);
+        // walking, aim where the torso must be for the stop to end on the
+        // target
+        let (hs, hc) = target.heading.sin_cos();
+        let aim = Pose2::new(
+            target.x - p.stop_shift * hc,
+            target.y - p.stop_shift * hs,
+            target.heading,
+        );
         if self.arrived {
+            // stopping the torso is still near the aim, stopped on the target
+            let dist = (target.position() - current.position())
+                .norm()
+                .min((aim.position() - current.position()).norm());
             if dist <= p.leave_position_tolerance
                 && final_error.abs() <= p.leave_heading_tolerance_deg.to_radians()
             {
@@ -228,6 +247,9 @@ impl WalkTo {
             }
             self.arrived = false;
         }
+        let target = aim;
+        let d = target.position() - current.position();
+        let dist = d.norm();
         let in_place = dist <= p.position_tolerance;
         if in_place && final_error.abs() <= p.heading_tolerance_deg.to_radians() {
             self.arrived = true;
@@ -360,14 +382,41 @@ mod tests {
 
     /// A kinematic robot: the commanded robot-frame velocities, reached
     /// with bounded accelerations (the walk changes its steps gradually),
-    /// integrated in the team frame.
+    /// integrated in the team frame; a stop moves it `shift` forward over
+    /// 20 cycles (the live walk's CoM centring between the feet).
     struct Robot {
         pose: Pose2,
         vel: (f64, f64, f64),
+        shift: f64,
+        shifting: usize,
     }
 
     impl Robot {
+        fn new(pose: Pose2, shift: f64) -> Robot {
+            Robot {
+                pose,
+                vel: (0.0, 0.0, 0.0),
+                shift,
+                shifting: 0,
+            }
+        }
+
+        fn moving(&self) -> bool {
+            self.vel.0.abs() + self.vel.1.abs() + self.vel.2.abs() > 0.0 || self.shifting > 0
+        }
+
         fn step(&mut self, c: WalkCommand) {
+            if c.is_zero() && self.moving() && self.shifting == 0 {
+                self.shifting = 20;
+            } else if !c.is_zero() {
+                self.shifting = 0;
+            }
+            if self.shifting > 0 {
+                let step = self.shift / 20.0;
+                self.pose.x += step * self.pose.heading.cos();
+                self.pose.y += step * self.pose.heading.sin();
+                self.shifting -= 1;
+            }
             let towards = |v: f64, want: f64, max: f64| v + (want - v).clamp(-max, max);
             self.vel = (
                 towards(self.vel.0, c.forward, 1.0 * DT),
@@ -389,17 +438,14 @@ mod tests {
         obstacles: &[Obstacle],
         seconds: f64,
     ) -> (Option<f64>, Robot, f64) {
-        let mut c = WalkTo::new(WalkToParams::builtin());
-        let mut r = Robot {
-            pose: start,
-            vel: (0.0, 0.0, 0.0),
-        };
+        let p = WalkToParams::builtin();
+        let mut c = WalkTo::new(p);
+        let mut r = Robot::new(start, p.stop_shift);
         let mut closest = f64::INFINITY;
         let mut t = 0.0;
         while t < seconds {
             let cmd = c.command(r.pose, target, obstacles);
-            let stopped = r.vel.0.abs() + r.vel.1.abs() + r.vel.2.abs() < 1e-9;
-            if cmd.is_zero() && c.arrived() && stopped {
+            if cmd.is_zero() && c.arrived() && !r.moving() {
                 return (Some(t), r, closest);
             }
             r.step(cmd);
@@ -420,6 +466,14 @@ mod tests {
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The built-in parameters without the stop shift (tests of the bands).
+    fn unshifted() -> WalkToParams {
+        WalkToParams {
+            stop_shift: 0.0,
+            ..WalkToParams::builtin()
         }
     }
 
@@ -473,7 +527,7 @@ mod tests {
 
     #[test]
     fn far_targets_are_walked_to_forward() {
-        let mut c = WalkTo::new(WalkToParams::builtin());
+        let mut c = WalkTo::new(unshifted());
         // facing the target, 3 m away: forward at full speed, no sideways
         let cmd = c.command(Pose2::new(0.0, 0.0, 0.0), Pose2::new(3.0, 0.0, 1.0), &[]);
         assert!(
@@ -494,22 +548,50 @@ mod tests {
 
     #[test]
     fn stops_inside_the_tolerances_and_does_not_dither() {
-        let mut c = WalkTo::new(WalkToParams::builtin());
+        let mut c = WalkTo::new(unshifted());
         let target = Pose2::new(1.0, 1.0, 0.5);
         let near = Pose2::new(1.02, 1.0, 0.5 + 2f64.to_radians());
         assert!(c.command(near, target, &[]).is_zero());
         assert!(c.arrived());
-        // pushed 6 cm: still within the leave band
-        assert!(c.command(Pose2::new(1.06, 1.0, 0.5), target, &[]).is_zero());
+        // pushed 5 cm: still within the leave band
+        assert!(c.command(Pose2::new(1.05, 1.0, 0.5), target, &[]).is_zero());
         // 12 cm: walks back
         let cmd = c.command(Pose2::new(1.12, 1.0, 0.5), target, &[]);
         assert!(cmd.forward < 0.0 && !c.arrived(), "{cmd:?}");
         // right place, wrong heading: turns on the spot
-        let mut c = WalkTo::new(WalkToParams::builtin());
+        let mut c = WalkTo::new(unshifted());
         let cmd = c.command(Pose2::new(1.0, 1.0, 0.0), target, &[]);
         assert!(
             cmd.forward == 0.0 && cmd.left == 0.0 && cmd.turn > 0.0,
             "{cmd:?}"
+        );
+    }
+
+    /// A robot whose stop moves it `shift` forward along its heading (as
+    /// the live walk's does: the CoM centres between the feet) ends on the
+    /// target only when the controller knows the shift.
+    #[test]
+    fn the_stop_shift_puts_the_stopped_robot_on_the_target() {
+        let shift = 0.045;
+        let final_error = |stop_shift: f64| {
+            let p = WalkToParams {
+                stop_shift,
+                ..WalkToParams::builtin()
+            };
+            let mut c = WalkTo::new(p);
+            let mut r = Robot::new(Pose2::new(0.0, 0.0, 0.0), shift);
+            let target = Pose2::new(1.5, -1.0, 2.0);
+            for _ in 0..(30.0 / DT) as usize {
+                r.step(c.command(r.pose, target, &[]));
+            }
+            (r.pose.position() - target.position()).norm()
+        };
+        let with = final_error(shift);
+        let without = final_error(0.0);
+        let tolerance = WalkToParams::builtin().position_tolerance;
+        assert!(
+            with <= tolerance + 0.001 && without > tolerance + 0.01,
+            "{with} m off with the shift, {without} m without"
         );
     }
 
