@@ -392,9 +392,15 @@ impl RobotBench for WalkBench {
 
     fn settings(&self, _rows: &[BenchRow]) -> serde_json::Value {
         let a = &self.args;
+        // JSON has no infinity (serde_json writes null): no limit is "none"
+        let distance = if a.distance.is_finite() {
+            serde_json::json!(a.distance)
+        } else {
+            serde_json::json!("none")
+        };
         serde_json::json!({
             "type": a.robot_type, "direction": format!("{:?}", a.direction).to_lowercase(),
-            "speed": a.speed, "distance": a.distance, "seconds": a.seconds, "trials": a.trials,
+            "speed": a.speed, "distance": distance, "seconds": a.seconds, "trials": a.trials,
         })
     }
 
@@ -637,5 +643,13 @@ mod tests {
             v["summary"][0]["histogram"].as_array().map(Vec::len),
             Some(10)
         );
+    }
+
+    #[test]
+    fn an_unlimited_distance_is_none_in_the_settings_not_null() {
+        let mut b = trial_walk_bench();
+        assert_eq!(b.settings(&[])["distance"], "none");
+        b.args.distance = 5.0;
+        assert_eq!(b.settings(&[])["distance"], 5.0);
     }
 }

@@ -74,6 +74,23 @@ pub struct WalkParameters {
     pub gyro_ankle_pitch_gain: f64,
     /// Hip roll correction per rad/s of torso roll rate.
     pub gyro_hip_roll_gain: f64,
+    /// Time constant of the torso tilt estimate, s: the gyro's pitch and
+    /// roll rates integrated with this leak (a high-passed tilt: how far
+    /// the torso has tipped from its mean of the last second or so, free
+    /// of the integral's drift). Absent or 0: no tilt feedback.
+    #[serde(default)]
+    pub tilt_time_constant: f64,
+    /// Ankle pitch correction per rad of that pitch tilt (the proportional
+    /// term the gyro gains lack: the best walks feed the torso's tilt back
+    /// to the ankles and hips). Absent: 0.
+    #[serde(default)]
+    pub tilt_ankle_pitch_gain: f64,
+    /// Hip pitch correction per rad of pitch tilt. Absent: 0.
+    #[serde(default)]
+    pub tilt_hip_pitch_gain: f64,
+    /// Hip roll correction per rad of roll tilt. Absent: 0.
+    #[serde(default)]
+    pub tilt_hip_roll_gain: f64,
     /// Preview horizon, seconds.
     pub preview_horizon: f64,
     /// Preview controller's jerk weight relative to the ZMP error weight.
@@ -191,6 +208,12 @@ impl WalkParameters {
                 self.shift_duration
             ));
         }
+        if !(0.0..=5.0).contains(&self.tilt_time_constant) {
+            return Err(format!(
+                "tilt_time_constant = {}: must be in [0, 5] s",
+                self.tilt_time_constant
+            ));
+        }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
         }
@@ -212,6 +235,9 @@ impl WalkParameters {
             self.arm_swing_deg_per_m,
             self.gyro_ankle_pitch_gain,
             self.gyro_hip_roll_gain,
+            self.tilt_ankle_pitch_gain,
+            self.tilt_hip_pitch_gain,
+            self.tilt_hip_roll_gain,
         ];
         if all.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());

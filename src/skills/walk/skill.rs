@@ -3,7 +3,7 @@
 //! feedback on top. Input: the request and the torso's angular velocity;
 //! output: joint targets for the joint controller.
 
-use nalgebra::{Isometry3, Translation3, Vector3};
+use nalgebra::{Isometry3, Translation3, Vector2, Vector3};
 
 use super::engine::{WalkEngine, WalkOutput, WalkRequest};
 use super::parameters::WalkParameters;
@@ -29,6 +29,25 @@ pub struct WalkSkill {
     geometry: LegGeometry,
     arms: Joints<Option<f64>>,
     last_legs: Option<Joints<Option<f64>>>,
+    /// The torso's high-passed tilt from the gyro (roll, pitch), rad.
+    tilt: Vector2<f64>,
+}
+
+/// One cycle of the leaky tilt integral: the gyro's roll and pitch rates
+/// (`rate`, rad/s) integrated over `dt` with time constant `tau` (s); a
+/// constant rate settles at `rate * tau`, a constant tilt decays away. With
+/// `tau` 0 the estimate stays 0.
+pub(crate) fn leaky_tilt(
+    tilt: Vector2<f64>,
+    rate: Vector2<f64>,
+    dt: f64,
+    tau: f64,
+) -> Vector2<f64> {
+    if tau.is_nan() || tau <= 0.0 || !rate.iter().all(|v| v.is_finite()) {
+        return Vector2::zeros();
+    }
+    let decay = (-dt / tau).exp();
+    tilt * decay + rate * tau * (1.0 - decay)
 }
 
 /// The foot frame of the IK (below the ankle) from a sole-centre pose.
@@ -56,6 +75,7 @@ impl WalkSkill {
             geometry: LegGeometry::for_type(robot_type),
             arms,
             last_legs: None,
+            tilt: Vector2::zeros(),
         }
     }
 
@@ -82,11 +102,23 @@ impl WalkSkill {
         };
         // gyro feedback: lean against the measured rotation on the support
         // side (ankle pitch against pitching, hip roll against rolling)
+        // and, with a tilt time constant, against the tilt the rates add
+        // up to (proportional on top of the derivative feedback)
         if let Some(g) = gyro {
-            let pitch = p.gyro_ankle_pitch_gain * g.y;
-            let roll = p.gyro_hip_roll_gain * g.x;
+            self.tilt = leaky_tilt(
+                self.tilt,
+                Vector2::new(g.x, g.y),
+                CYCLE,
+                p.tilt_time_constant,
+            );
+            let ankle = p.gyro_ankle_pitch_gain * g.y + p.tilt_ankle_pitch_gain * self.tilt.y;
+            let hip_pitch = p.tilt_hip_pitch_gain * self.tilt.y;
+            let roll = p.gyro_hip_roll_gain * g.x + p.tilt_hip_roll_gain * self.tilt.x;
             for j in [JointId::LeftAnklePitch, JointId::RightAnklePitch] {
-                legs[j] = legs[j].map(|a| a - pitch);
+                legs[j] = legs[j].map(|a| a - ankle);
+            }
+            for j in [JointId::LeftHipPitch, JointId::RightHipPitch] {
+                legs[j] = legs[j].map(|a| a - hip_pitch);
             }
             for j in [JointId::LeftHipRoll, JointId::RightHipRoll] {
                 legs[j] = legs[j].map(|a| a - roll);
@@ -114,6 +146,80 @@ mod tests {
     use crate::skills::leg_kinematics::LegAngles;
     use crate::skills::walk::footsteps::WalkCommand;
     use crate::skills::walk::parameters::WalkParameterSet;
+
+    #[test]
+    fn the_tilt_estimate_is_a_leaky_integral_of_the_rates() {
+        let dt = 0.02;
+        let tau = 0.5;
+        // a constant rate settles at rate x tau
+        let mut tilt = Vector2::zeros();
+        for _ in 0..500 {
+            tilt = leaky_tilt(tilt, Vector2::new(0.2, -0.4), dt, tau);
+        }
+        assert!((tilt - Vector2::new(0.1, -0.2)).norm() < 1e-6, "{tilt:?}");
+        // a short burst integrates nearly like the plain integral (0.1 rad),
+        // exactly like the continuous leaky one
+        let mut tilt = Vector2::zeros();
+        for _ in 0..5 {
+            tilt = leaky_tilt(tilt, Vector2::new(0.0, 1.0), dt, tau);
+        }
+        let exact = tau * (1.0 - (-0.1f64 / tau).exp());
+        assert!((tilt.y - exact).abs() < 1e-9 && tilt.y > 0.09, "{tilt:?}");
+        // and then leaks away
+        for _ in 0..100 {
+            tilt = leaky_tilt(tilt, Vector2::zeros(), dt, tau);
+        }
+        assert!(
+            tilt.y.abs() < 0.1 * (-2.0f64 / tau).exp() * 1.01,
+            "{tilt:?}"
+        );
+        // off, and bad rates, give nothing
+        assert_eq!(
+            leaky_tilt(tilt, Vector2::new(1.0, 1.0), dt, 0.0),
+            Vector2::zeros()
+        );
+        assert_eq!(
+            leaky_tilt(tilt, Vector2::new(f64::NAN, 1.0), dt, tau),
+            Vector2::zeros()
+        );
+    }
+
+    #[test]
+    fn tilt_feedback_bends_ankles_and_hips_against_a_forward_tip() {
+        let t = RobotType::new(0).unwrap();
+        let mut p = WalkParameterSet::builtin().for_type(t).clone();
+        p.gyro_ankle_pitch_gain = 0.0;
+        p.gyro_hip_roll_gain = 0.0;
+        p.tilt_time_constant = 0.5;
+        p.tilt_ankle_pitch_gain = 0.3;
+        p.tilt_hip_pitch_gain = 0.2;
+        let run = |p: &WalkParameters, gyro: Vector3<f64>| {
+            let mut skill = WalkSkill::new(p.clone(), t, &StandPose::builtin());
+            let mut out = None;
+            for _ in 0..10 {
+                out = Some(skill.step(WalkRequest::Stand, Some(gyro)));
+            }
+            (out.unwrap().targets, skill.tilt)
+        };
+        let (still, _) = run(&p, Vector3::zeros());
+        let (tipping, tilt) = run(&p, Vector3::new(0.0, 0.5, 0.0));
+        assert!(tilt.y > 0.05, "{tilt:?}");
+        for (j, gain) in [
+            (JointId::LeftAnklePitch, 0.3),
+            (JointId::RightAnklePitch, 0.3),
+            (JointId::LeftHipPitch, 0.2),
+            (JointId::RightHipPitch, 0.2),
+        ] {
+            let d = still[j].unwrap() - tipping[j].unwrap();
+            assert!((d - gain * tilt.y).abs() < 1e-9, "{j:?}: {d}");
+        }
+        let d = still[JointId::LeftHipRoll].unwrap() - tipping[JointId::LeftHipRoll].unwrap();
+        assert!(d.abs() < 1e-12, "no roll correction for pitching");
+        // without a time constant, nothing changes
+        p.tilt_time_constant = 0.0;
+        let (tipping, _) = run(&p, Vector3::new(0.0, 0.5, 0.0));
+        assert_eq!(still, tipping);
+    }
 
     #[test]
     fn ik_targets_reproduce_the_planned_feet_for_every_type() {
