@@ -270,7 +270,7 @@ mod tests {
 
     #[test]
     fn unknown_fields_and_types_are_errors() {
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.2]\nwobble = 1.0\n");
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\nwobble = 1.0\n");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_WALK_TOML}\n[type.7]\nfoot_lift = 0.1\n");
@@ -282,7 +282,7 @@ mod tests {
 
     #[test]
     fn out_of_range_values_are_errors() {
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.2]\ncom_height = -1.0\n");
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\ncom_height = -1.0\n");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("com_height"), "{e}");
     }
