@@ -96,6 +96,12 @@ SPECS = {
 }
 
 
+# the durations alone (a search that keeps a working motion's poses and only
+# retimes it: 6-8 values instead of 20-30)
+for _side in ("front", "back"):
+    SPECS[_side + "_dur"] = [s for s in SPECS[_side] if s[1] == "duration"]
+
+
 def fmt(v):
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -182,8 +188,15 @@ def main():
     ap.add_argument("--override-type", type=int, default=None,
                     help="search [[frame.override]]s for this type only (implies --types T)")
     ap.add_argument("--trials", type=int, default=1)
+    ap.add_argument("--start-type", type=int, default=None,
+                    help="start from the values this type plays (default: the searched type's)")
+    ap.add_argument("--also", default="",
+                    help="extra sides scored with the same files, SIDE:TRIALS,... (a type-3 "
+                         "front rise that passes through lying face up also needs the back's)")
     a = ap.parse_args()
     space = SPECS[a.spec or ("roll" if a.side == "left" else a.side)]
+    if a.popsize <= 0:
+        a.popsize = 4 + int(3 * __import__("math").log(len(space)))
     name = "roll_side.toml" if a.side == "left" else f"getup_{a.side}.toml"
     os.makedirs(a.work, exist_ok=True)
     for d in ("params", "formations", "motions"):
@@ -202,7 +215,8 @@ def main():
     hi = [s[4] for s in space]
     enc = lambda p: [(v - l) / (h - l) for v, l, h in zip(p, lo, hi)]
     dec = lambda x: [l + min(1, max(0, v)) * (h - l) for v, l, h in zip(x, lo, hi)]
-    p0 = start_values(base, space, a.override_type)
+    p0 = start_values(base, space,
+                      a.start_type if a.start_type is not None else a.override_type)
     best_path = os.path.join(a.work, "best.json")
     if os.path.exists(best_path):
         p0 = json.load(open(best_path))["p"]
@@ -211,9 +225,11 @@ def main():
         with open(os.path.join(a.work, "motions", name), "w") as fh:
             fh.write(emit(apply(base, space, p, a.override_type)))
         total, rows = 0.0, []
-        for t in types:
-            r = subprocess.run([a.bin, "bench", "getup", "--type", str(t), "--side", a.side,
-                                "--trials", str(a.trials), "--limit", str(a.limit), "--json",
+        runs = [(a.side, a.trials)] + [(x.split(":")[0], int(x.split(":")[1]))
+                                       for x in a.also.split(",") if x]
+        for t, (side, trials) in ((t, r) for t in types for r in runs):
+            r = subprocess.run([a.bin, "bench", "getup", "--type", str(t), "--side", side,
+                                "--trials", str(trials), "--limit", str(a.limit), "--json",
                                 "--data", a.work], capture_output=True, text=True, timeout=300)
             try:
                 vs = [row["values"] for row in json.loads(r.stdout)["rows"]]

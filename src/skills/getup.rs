@@ -36,8 +36,12 @@ use crate::protocol::{Joints, RobotType};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Posture {
     Upright,
-    /// Tipping over: tilt growing fast, not yet on the ground.
-    Falling,
+    /// Between upright and lying: tipping over, or stuck half up (sitting,
+    /// kneeling, propped on the arms). `forward`: leaning toward the
+    /// torso's front (the face-down side).
+    Falling {
+        forward: bool,
+    },
     /// Lying face down.
     FallenFront,
     /// Lying face up.
@@ -68,7 +72,9 @@ impl Posture {
         if tilt < params.falling_above_deg {
             Posture::Upright
         } else if tilt < params.lying_above_deg {
-            Posture::Falling
+            Posture::Falling {
+                forward: up.x < 0.0,
+            }
         } else if up.x.abs() >= up.y.abs() {
             if up.x < 0.0 {
                 Posture::FallenFront
@@ -107,6 +113,11 @@ pub struct GetUpParams {
     pub max_attempts: u32,
     /// Pause after `max_attempts` failed attempts before trying again, s.
     pub give_up_pause: f64,
+    /// Longest time half up ([`Posture::Falling`]: neither upright nor
+    /// lying) before the rise for the lean starts anyway, s. A failed rise
+    /// can leave the body sitting or kneeling, steady, at 35-65 deg; the
+    /// lying-only start would then wait there for ever.
+    pub half_up_timeout: f64,
     /// [`Posture::classify`]: tilt from upright above which the body is
     /// falling, deg ...
     pub falling_above_deg: f64,
@@ -205,10 +216,19 @@ pub enum RiseFrom {
 pub enum GetUp {
     /// Not fallen: other skills own the joints.
     Idle,
-    /// Falling: the protective pose.
-    Protecting { player: KeyframePlayer },
-    /// Lying; waiting to be still for `settle_time`.
-    Settling { still_for: f64, attempts: u32 },
+    /// Falling: the protective pose. `half_up_for`: how long the posture
+    /// has been [`Posture::Falling`] (see [`GetUpParams::half_up_timeout`]).
+    Protecting {
+        player: KeyframePlayer,
+        half_up_for: f64,
+    },
+    /// Lying; waiting to be still for `settle_time`. `half_up_for` as in
+    /// `Protecting`.
+    Settling {
+        still_for: f64,
+        attempts: u32,
+        half_up_for: f64,
+    },
     /// Rolling from a side onto the front.
     Rolling {
         player: KeyframePlayer,
@@ -266,46 +286,105 @@ impl GetUp {
             (params.still_below_deg_per_s, params.settle_time)
         };
         let still = body.angular_speed < still_below.to_radians();
+        // time half up, counted while the posture stays between upright and lying
+        let half_up = |was: f64| match posture {
+            Posture::Falling { .. } => was + input.dt,
+            _ => 0.0,
+        };
+        let stuck = |half_up_for: f64| half_up_for >= params.half_up_timeout;
         let play = |mut player: KeyframePlayer| {
             let out = player.step(input.dt, body);
             (player, out)
         };
+        let settling = |attempts: u32| {
+            (
+                GetUp::Settling {
+                    still_for: 0.0,
+                    attempts,
+                    half_up_for: 0.0,
+                },
+                Some(hold(body)),
+            )
+        };
+        // the next attempt (counted), chosen by how the body lies; half up,
+        // the rise for the side it leans to
+        let attempt = |attempts: u32| {
+            let attempts = attempts + 1;
+            let rise = |from: RiseFrom, motion: &Motion| {
+                let (player, out) = play(KeyframePlayer::start(motion, input.robot_type, false));
+                (
+                    GetUp::Rising {
+                        player,
+                        from,
+                        attempts,
+                    },
+                    Some(out),
+                )
+            };
+            match posture {
+                Posture::FallenFront | Posture::Falling { forward: true } => {
+                    rise(RiseFrom::Front, &motions.front)
+                }
+                Posture::FallenBack | Posture::Falling { forward: false } => {
+                    rise(RiseFrom::Back, &motions.back)
+                }
+                Posture::FallenSide { side } => {
+                    let mirrored = side == Side::Right;
+                    let (player, out) = play(KeyframePlayer::start(
+                        &motions.roll,
+                        input.robot_type,
+                        mirrored,
+                    ));
+                    (GetUp::Rolling { player, attempts }, Some(out))
+                }
+                // not attempted upright: the caller went Idle
+                Posture::Upright => (GetUp::Idle, None),
+            }
+        };
         match self {
             GetUp::Idle => match posture {
                 Posture::Upright => (GetUp::Idle, None),
-                Posture::Falling => {
+                Posture::Falling { .. } => {
                     let (player, out) = play(KeyframePlayer::start(
                         &motions.protect,
                         input.robot_type,
                         false,
                     ));
-                    (GetUp::Protecting { player }, Some(out))
+                    (
+                        GetUp::Protecting {
+                            player,
+                            half_up_for: half_up(0.0),
+                        },
+                        Some(out),
+                    )
                 }
-                _ => (
-                    GetUp::Settling {
-                        still_for: 0.0,
-                        attempts: 0,
-                    },
-                    Some(hold(body)),
-                ),
+                _ => settling(0),
             },
-            GetUp::Protecting { player } => match posture {
+            GetUp::Protecting {
+                player,
+                half_up_for,
+            } => match posture {
                 Posture::Upright => (GetUp::Idle, None),
-                p if p.is_lying() => (
-                    GetUp::Settling {
-                        still_for: 0.0,
-                        attempts: 0,
-                    },
-                    Some(hold(body)),
-                ),
+                p if p.is_lying() => settling(0),
                 _ => {
+                    let half_up_for = half_up(half_up_for);
+                    if stuck(half_up_for) {
+                        return attempt(0);
+                    }
                     let (player, out) = play(player);
-                    (GetUp::Protecting { player }, Some(out))
+                    (
+                        GetUp::Protecting {
+                            player,
+                            half_up_for,
+                        },
+                        Some(out),
+                    )
                 }
             },
             GetUp::Settling {
                 still_for,
                 attempts,
+                half_up_for,
             } => {
                 if posture == Posture::Upright {
                     return (GetUp::Idle, None);
@@ -314,62 +393,28 @@ impl GetUp {
                     return (GetUp::GaveUp { waited: 0.0 }, Some(hold(body)));
                 }
                 let still_for = if still { still_for + input.dt } else { 0.0 };
-                // still now, and for settle_time (which may be 0)
-                if !still || still_for < settle_time || !posture.is_lying() {
-                    return (
-                        GetUp::Settling {
-                            still_for,
-                            attempts,
-                        },
-                        Some(hold(body)),
-                    );
+                let half_up_for = half_up(half_up_for);
+                // still now, and for settle_time (which may be 0); or stuck half up
+                let ready = still && still_for >= settle_time && posture.is_lying();
+                if ready || stuck(half_up_for) {
+                    return attempt(attempts);
                 }
-                let attempts = attempts + 1;
-                let rise = |from: RiseFrom, motion: &Motion| {
-                    let (player, out) =
-                        play(KeyframePlayer::start(motion, input.robot_type, false));
-                    (
-                        GetUp::Rising {
-                            player,
-                            from,
-                            attempts,
-                        },
-                        Some(out),
-                    )
-                };
-                match posture {
-                    Posture::FallenFront => rise(RiseFrom::Front, &motions.front),
-                    Posture::FallenBack => rise(RiseFrom::Back, &motions.back),
-                    Posture::FallenSide { side } => {
-                        let mirrored = side == Side::Right;
-                        let (player, out) = play(KeyframePlayer::start(
-                            &motions.roll,
-                            input.robot_type,
-                            mirrored,
-                        ));
-                        (GetUp::Rolling { player, attempts }, Some(out))
-                    }
-                    // not lying: handled above
-                    Posture::Upright | Posture::Falling => (
-                        GetUp::Settling {
-                            still_for: 0.0,
-                            attempts,
-                        },
-                        Some(hold(body)),
-                    ),
-                }
+                (
+                    GetUp::Settling {
+                        still_for,
+                        attempts,
+                        half_up_for,
+                    },
+                    Some(hold(body)),
+                )
             }
             GetUp::Rolling { player, attempts } => {
                 let (player, out) = play(player);
                 match out.progress {
                     Progress::Running { .. } => (GetUp::Rolling { player, attempts }, Some(out)),
-                    Progress::Finished | Progress::Aborted { .. } => (
-                        GetUp::Settling {
-                            still_for: 0.0,
-                            attempts,
-                        },
-                        Some(out),
-                    ),
+                    Progress::Finished | Progress::Aborted { .. } => {
+                        (settling(attempts).0, Some(out))
+                    }
                 }
             }
             GetUp::Rising {
@@ -388,13 +433,9 @@ impl GetUp {
                         Some(out),
                     ),
                     Progress::Finished if posture == Posture::Upright => (GetUp::Idle, Some(out)),
-                    Progress::Finished | Progress::Aborted { .. } => (
-                        GetUp::Settling {
-                            still_for: 0.0,
-                            attempts,
-                        },
-                        Some(out),
-                    ),
+                    Progress::Finished | Progress::Aborted { .. } => {
+                        (settling(attempts).0, Some(out))
+                    }
                 }
             }
             GetUp::GaveUp { waited } => {
@@ -403,13 +444,7 @@ impl GetUp {
                 }
                 let waited = waited + input.dt;
                 if waited >= params.give_up_pause {
-                    (
-                        GetUp::Settling {
-                            still_for: 0.0,
-                            attempts: 0,
-                        },
-                        Some(hold(body)),
-                    )
+                    settling(0)
                 } else {
                     (GetUp::GaveUp { waited }, Some(hold(body)))
                 }
@@ -491,7 +526,7 @@ mod tests {
         let mut r = Run::new();
         let b = body(0.0);
         assert!(r.step(Posture::Upright, &b).is_none());
-        let out = r.step(Posture::Falling, &b).unwrap();
+        let out = r.step(Posture::Falling { forward: true }, &b).unwrap();
         assert!(matches!(r.state, GetUp::Protecting { .. }));
         assert!(out.targets[JointId::LeftKneePitch].is_some());
         r.step(Posture::FallenFront, &b);
@@ -598,6 +633,61 @@ mod tests {
         );
     }
 
+    fn assert_rising(state: &GetUp, want_from: RiseFrom, want_attempts: u32) {
+        match state {
+            GetUp::Rising { from, attempts, .. } => {
+                assert_eq!((*from, *attempts), (want_from, want_attempts));
+            }
+            other => panic!("not rising: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn stuck_half_up_after_a_failed_rise_rises_again_for_its_lean() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        let p = r.params;
+        r.step(Posture::FallenFront, &b);
+        r.settle(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::Rising { attempts: 1, .. }));
+        // the rise ends sitting, leaning back, and stays there
+        let sitting = Posture::Falling { forward: false };
+        r.finish_motion(sitting, &b);
+        assert!(matches!(r.state, GetUp::Settling { attempts: 1, .. }));
+        let timeout_cycles = (p.half_up_timeout / CYCLE).ceil() as usize;
+        for _ in 0..timeout_cycles - 2 {
+            r.step(sitting, &b);
+        }
+        assert!(matches!(r.state, GetUp::Settling { .. }), "{:?}", r.state);
+        for _ in 0..3 {
+            r.step(sitting, &b);
+        }
+        assert_rising(&r.state, RiseFrom::Back, 2);
+    }
+
+    #[test]
+    fn a_fall_that_stops_half_up_does_not_protect_for_ever() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        let kneeling = Posture::Falling { forward: true };
+        r.step(kneeling, &b);
+        assert!(matches!(r.state, GetUp::Protecting { .. }));
+        let timeout_cycles = (r.params.half_up_timeout / CYCLE).ceil() as usize;
+        for _ in 0..timeout_cycles + 1 {
+            r.step(kneeling, &b);
+        }
+        assert_rising(&r.state, RiseFrom::Front, 1);
+        // the half-up count restarts whenever the body lies: rocking between
+        // lying and half up (not still) keeps waiting
+        let mut r = Run::new();
+        let shaking = body(3.0);
+        for _ in 0..2 * timeout_cycles {
+            r.step(kneeling, &shaking);
+            r.step(Posture::FallenFront, &shaking);
+        }
+        assert!(matches!(r.state, GetUp::Settling { .. }), "{:?}", r.state);
+    }
+
     #[test]
     fn classifies_postures_from_the_vertical() {
         use nalgebra::Vector3;
@@ -606,7 +696,15 @@ mod tests {
         assert_eq!(c(0.0, 0.0, 9.81), Posture::Upright);
         assert_eq!(c(0.1, 0.05, 9.8), Posture::Upright);
         let tilt = (p.falling_above_deg + p.lying_above_deg).to_radians() * 0.5;
-        assert_eq!(c(tilt.sin(), 0.0, tilt.cos()), Posture::Falling);
+        // up toward the torso's back (-x): leaning forward, and the reverse
+        assert_eq!(
+            c(-tilt.sin(), 0.0, tilt.cos()),
+            Posture::Falling { forward: true }
+        );
+        assert_eq!(
+            c(tilt.sin(), 0.0, tilt.cos()),
+            Posture::Falling { forward: false }
+        );
         assert_eq!(c(-9.8, 0.3, 0.5), Posture::FallenFront);
         assert_eq!(c(9.8, -0.3, 0.5), Posture::FallenBack);
         assert_eq!(c(0.2, -9.8, 0.1), Posture::FallenSide { side: Side::Left });
