@@ -15,6 +15,8 @@
 //!   |<------upright------+                  |   +--on a side--> Rolling --done--> Settling
 //!   |                                       +-- attempt failed (aborted / still lying)
 //!   +<---- upright -------------------- GaveUp (after max_attempts; retries after a pause)
+//!
+//!  Protecting / Settling --half up (35-65 deg) for half_up_timeout--> Rising(the lean's side)
 //! ```
 //!
 //! Why settle first: a get-up started while the body still rocks from the
@@ -22,7 +24,11 @@
 //! quiet costs a few cycles and saves whole attempts. Why a limit: a robot
 //! stuck (on the ball, against a post, under another robot) would otherwise
 //! thrash forever; after `max_attempts` it pauses, then tries again — lying
-//! still for 30 s is the incapable foul (protocol.md §8).
+//! still for 30 s is the incapable foul (protocol.md §8). Why the half-up
+//! timeout: a rise that fails can leave the body sitting or kneeling, steady
+//! between the falling and lying tilts, where the lying-only start would
+//! wait for ever; after `half_up_timeout` the rise for the side the body
+//! leans to starts from there (an attempt like any other).
 
 use std::path::Path;
 
