@@ -12,6 +12,14 @@ else 5 s plus a penalty for how low the torso stayed; the mean over types.
         --work /tmp/gu-front --spec front
 
 The best candidate is kept in WORK/best.json and WORK/motions/.
+
+Per type (session 3's way): --override-type T searches that type's
+[[frame.override]]s; --spec front_dur/back_dur retimes a working rise (the
+durations only); --start-type K seeds the search with type K's values (a
+rise that works for another type); --also front:1 scores extra trials on
+another side with the same files (type 3's face-down rise ends in the back
+rise). Use 2-3 --trials: one-trial searches overfit. The emitted file has
+no comments: put the header back before committing.
 """
 import argparse, copy, json, os, shutil, subprocess, sys, tomllib
 
