@@ -194,14 +194,17 @@ mod tests {
     #[test]
     fn a_walk_file_with_an_unknown_field_is_refused_at_its_line() {
         let good = std::fs::read_to_string(root().join("params/walk.toml")).unwrap();
-        let lines = good.lines().count();
-        let p = temp(
-            "walk.toml",
-            &format!("{good}\n[type.2]\nstep_lenght = 0.1\n"),
+        // a misspelt field in the last [type.N] block (a type override)
+        let (head, last) = good.rsplit_once("\n[type.").expect("a [type.N] block");
+        let line = head.lines().count() + 2;
+        let bad = format!(
+            "{head}\n[type.{}",
+            last.replacen('\n', "\nstep_lenght = 0.1\n", 1)
         );
+        let p = temp("walk.toml", &bad);
         let e = check_file(&p).unwrap_err();
         assert_eq!(e[0].path, p, "{e:?}");
-        assert_eq!(e[0].line, Some(lines + 3), "{e:?}");
+        assert_eq!(e[0].line, Some(line), "{e:?}");
         assert!(e[0].message.contains("step_lenght"), "{e:?}");
     }
 
