@@ -6,10 +6,16 @@ long_rel_desired_pos_y in params/kick.toml); it becomes a data folder
 (links to the worktree's files, its own motions/kick_long.toml and
 params/kick.toml) and is scored by N kicks:
 
-  fitness = mean travel - FALL_PENALTY (3 m) * falls / N - 0.05 * median |direction error|
+  fitness = mean travel + HEIGHT_GAIN (5) * mean max ball height
+            - FALL_PENALTY (6 m) * falls / N - 0.1 * median |direction error|
+
+(the height term rewards the lofted kick the search is after; the ball
+place's distance gene is kept >= 0: a search once learned to walk the ball
+along, which the bench counts as travel)
 
   tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
   tools/cma_kick.py --type 1 --base type0.json --start type0.json ...   # type 1's overrides
+  tools/cma_kick.py --eval genome.json --type 0 --trials 4 --out /tmp/kk/probe  # one genome
 
 Writes --out/log.jsonl (one line a sample) and --out/best.json (the best
 genome so far). Dev tool: it only runs nao3d commands.
@@ -20,9 +26,10 @@ import cma
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import kick_long_gen as gen
 
-FALL_PENALTY = 3.0
-BALL = ["long_dist_to_ball", "long_rel_desired_pos_y"]
-BALL_X0, BALL_LO, BALL_HI = [0.06, 0.0], [0.0, -0.06], [0.2, 0.06]
+FALL_PENALTY = 6.0
+HEIGHT_GAIN = 5.0
+BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
+BALL_X0, BALL_LO, BALL_HI = [0.08, 0.02, 20.0], [0.0, -0.08, -10.0], [0.2, 0.08, 40.0]
 
 
 def make_data(root, folder, x, base=None, robot_type=0):
@@ -59,9 +66,20 @@ def score(report, trials):
     rows = report["rows"]
     travel = [r["values"][0] for r in rows]
     falls = sum(r["values"][4] for r in rows)
+    height = [r["values"][5] for r in rows]
     d = report["settings"].get("median_abs_dir_err_deg") or 30.0
-    mean = sum(travel) / max(len(travel), 1)
-    return mean - FALL_PENALTY * falls / max(trials, 1) - 0.05 * d, mean, falls
+    n = max(len(travel), 1)
+    mean = sum(travel) / n
+    f = mean + HEIGHT_GAIN * sum(height) / n - FALL_PENALTY * falls / max(trials, 1) - 0.1 * d
+    return f, mean, falls, max(height, default=0.0)
+
+
+def run(nao3d, args, folder, x, base):
+    """`nao3d bench kick --json` on a data folder for genome x: its stdout."""
+    make_data(args.root, folder, x, base, args.type)
+    cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
+           "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
 
 
 def main():
@@ -77,12 +95,23 @@ def main():
     a.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     a.add_argument("--nao3d", default=None)
     a.add_argument("--out", required=True)
+    a.add_argument("--eval", help="JSON genome: score it once (--trials kicks) and print the rows")
+    a.add_argument("--servers", type=int, default=1)
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
     os.makedirs(args.out, exist_ok=True)
     lo, hi = gen.LO + BALL_LO, gen.HI + BALL_HI
     x0 = json.loads(open(args.start).read()) if args.start else gen.X0 + BALL_X0
     base = json.loads(open(args.base).read()) if args.base else None
+    if args.eval:
+        x = json.loads(open(args.eval).read())
+        out = run(nao3d, args, f"{args.out}/eval", x, base)
+        report = json.loads(out.strip().splitlines()[-1])
+        for r in report["rows"]:
+            print(" ".join(f"{c}={v:.3f}" if isinstance(v, float) else f"{c}={v}"
+                           for c, v in zip(report["columns"], r["values"])))
+        print("score %.3f mean %.3f falls %d max_z %.3f" % score(report, args.trials))
+        return
     # search in [0, 1] per coordinate
     to_u = lambda x: [(v - l) / (h - l) for v, l, h in zip(x, lo, hi)]
     to_x = lambda u: [l + min(max(v, 0.0), 1.0) * (h - l) for v, l, h in zip(u, lo, hi)]
@@ -95,18 +124,14 @@ def main():
         fs = []
         for k, u in enumerate(us):
             x = to_x(u)
-            folder = f"{args.out}/s{k}"
-            make_data(args.root, folder, x, base, args.type)
-            cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
-                   "--trials", str(args.trials), "--json", "--data", folder]
             try:
-                out = subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
-                f, mean, falls = score(json.loads(out.strip().splitlines()[-1]), args.trials)
+                out = run(nao3d, args, f"{args.out}/s{k}", x, base)
+                f, mean, falls, z = score(json.loads(out.strip().splitlines()[-1]), args.trials)
             except Exception as e:  # a failed run scores as the worst
                 print("failed:", e, file=sys.stderr)
-                f, mean, falls = -10.0, 0.0, args.trials
+                f, mean, falls, z = -10.0, 0.0, args.trials, 0.0
             fs.append(-f)
-            log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, x=x)) + "\n")
+            log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, z=z, x=x)) + "\n")
             log.flush()
             if f > best[0]:
                 best = (f, x)

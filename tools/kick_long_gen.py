@@ -1,55 +1,110 @@
 #!/usr/bin/env python3
 """Writes motions/kick_long.toml from a parameter vector (CMA-ES genome).
-Dev tool for the long keyframe kick (issue 7); only writes a data file."""
+Dev tool for the long keyframe kick (issue 7); only writes a data file.
+
+The motion (left foot kicks, right foot supports; played mirrored for the
+right foot), in the server's joint angles (deg; hip pitch + = thigh
+forward, knee - = bent, a flat foot has hip + knee + ankle = the torso's
+forward lean):
+
+  shift    both legs to the support leg's angles, weight over the right
+           foot by hip/ankle roll (slow: a quick stretch throws the body up)
+  chamber  the kicking thigh forward, the knee folded, the torso leaning
+           forward over the support foot (the ball's lower half is then
+           below the foot's path)
+  strike   knee, hip and ankle of the kicking leg at full speed (saturate)
+           while the support leg extends and pushes the body forward: the
+           foot passes the bottom of its arc and rises into the ball
+  follow   hold
+  recover  kicking leg back to the support's angles, then the walk's stand
+
+The ball's place relative to the kicking foot is tuned with the motion
+(cma_kick.py's BALL genes).
+"""
 import json, sys
 
-NAMES = ["shift_roll", "shift_dur", "wind_hip", "wind_knee", "wind_ankle", "wind_dur",
-         "support_hip", "strike_hip", "strike_knee", "strike_ankle", "strike_dur",
-         "follow_dur", "support_knee", "lean_roll", "arm", "recover_dur", "lift_dur"]
-X0 = [13.0, 0.30, -10.0, -110.0, 20.0, 0.25,
-      30.0, 70.0, -10.0, -10.0, 0.10,
-      0.15, 40.0, 0.0, 40.0, 0.35, 0.2]
-LO = [6, 0.15, -25, -130, -40, 0.1, 5, 20, -60, -45, 0.04, 0.04, -90, -6, 0, 0.2, 0.08]
-HI = [20, 0.8, 30, -50, 60, 0.5, 60, 100, 0, 50, 0.3, 0.4, -10, 6, 90, 0.8, 0.5]
+NAMES = ["shift_roll", "shift_dur", "sup_hip", "sup_knee",
+         "ch_hip", "ch_knee", "ch_ankle", "ch_dur", "ch_sup_hip", "ch_sup_knee", "ch_lean", "ch_roll",
+         "st_hip", "st_knee", "st_ankle", "st_yaw", "st_dur", "st_sup_hip", "st_sup_knee", "st_lean",
+         "arm", "follow_dur", "recover_dur"]
+X0 = [14.0, 0.40, 20.0, -50.0,
+      55.0, -120.0, 20.0, 0.25, 30.0, -55.0, 20.0, 2.0,
+      80.0, -10.0, 20.0, -15.0, 0.10, 10.0, -25.0, 10.0,
+      30.0, 0.20, 0.60]
+LO = [6, 0.15, 0, -90,
+      0, -130, -40, 0.08, -10, -110, -10, -6,
+      20, -60, -45, -60, 0.03, -25, -90, -15,
+      0, 0.05, 0.3]
+HI = [22, 0.8, 50, -10,
+      90, -40, 70, 0.5, 60, -5, 45, 8,
+      100, 0, 70, 0, 0.3, 60, 0, 40,
+      90, 0.5, 1.0]
+
+# the walk's stand (type 0): hip 25.2, knee -65.4, ankle 40.2, hip roll 3.6
+STAND = dict(hip=25.2, knee=-65.4, ankle=40.2, roll=3.6)
+
 
 def clip(x):
     return [min(max(v, lo), hi) for v, lo, hi in zip(x, LO, HI)]
 
+
+def clamp(v, lo, hi):
+    return min(max(v, lo), hi)
+
+
 def frames_of(x):
     """The motion's frames (name, duration, saturate, joints) for genome x."""
     p = dict(zip(NAMES, clip(x)))
-    r = p["shift_roll"]; k = r - 7.0
-    # stance of the walk's stand (type 0): hip 25, knee -65, ankle 40
-    st = dict(hip=25.2, knee=-65.4, ankle=40.2)
-    f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
-    frames = []
-    sh, sk = p["support_hip"], p["support_knee"]
-    sa = -(sh + sk)
-    # double support: weight over the right foot, both legs to the support
-    # leg's angles (slow, or the stretch throws the body up)
-    frames.append(("shift", p["shift_dur"], True, dict(
+    r = p["shift_roll"]
+    k = r - 7.0
+    sh, sk = p["sup_hip"], p["sup_knee"]
+    sa = clamp(-(sh + sk), -45, 70)
+    frames = [("shift", p["shift_dur"], True, dict(
         left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0)))
-    frames.append(("lift", p["lift_dur"], True, dict(
-        left_hip_pitch=sh + 20, left_knee_pitch=sk - 50, left_ankle_pitch=sa + 30,
-        right_hip_roll=r + p["lean_roll"], right_ankle_roll=-r - p["lean_roll"])))
-    frames.append(("wind_up", p["wind_dur"], True, dict(
-        left_hip_pitch=p["wind_hip"], left_knee_pitch=p["wind_knee"], left_ankle_pitch=p["wind_ankle"],
-        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=-90 - p["arm"] * 0.5)))
-    frames.append(("strike", p["strike_dur"], True, dict(
-        left_hip_pitch=p["strike_hip"], left_knee_pitch=p["strike_knee"], left_ankle_pitch=p["strike_ankle"],
-        right_shoulder_pitch=-90 - p["arm"] * 0.5, left_shoulder_pitch=-90 + p["arm"])))
+        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
+    ch_sa = clamp(p["ch_lean"] - p["ch_sup_hip"] - p["ch_sup_knee"], -45, 70)
+    rr = clamp(r + p["ch_roll"], -20, 24)
+    frames.append(("chamber", p["ch_dur"], True, dict(
+        left_hip_pitch=p["ch_hip"], left_knee_pitch=p["ch_knee"], left_ankle_pitch=p["ch_ankle"],
+        right_hip_pitch=p["ch_sup_hip"], right_knee_pitch=p["ch_sup_knee"], right_ankle_pitch=ch_sa,
+        right_hip_roll=rr, right_ankle_roll=-rr,
+        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))))
+    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
+    frames.append(("strike", p["st_dur"], True, dict(
+        left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
+        left_hip_yaw_pitch=p["st_yaw"],
+        right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
+        right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"])))
     frames.append(("follow", p["follow_dur"], True, dict()))
     frames.append(("recover", p["recover_dur"], True, dict(
-        left_hip_pitch=sh, left_knee_pitch=sk, left_ankle_pitch=sa,
-        right_hip_roll=r, right_ankle_roll=-r, shoulder_pitch=-90)))
+        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
+        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+        shoulder_pitch=-90)))
     frames.append(("shift_back", 0.4, True, dict(
-        left_hip_roll=-3.6, right_hip_roll=3.7, left_ankle_roll=3.6, right_ankle_roll=-3.7,
-        hip_pitch=st["hip"], knee_pitch=st["knee"], ankle_pitch=st["ankle"])))
+        left_hip_roll=-STAND["roll"], right_hip_roll=STAND["roll"],
+        left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
+        hip_pitch=STAND["hip"], knee_pitch=STAND["knee"], ankle_pitch=STAND["ankle"])))
     return frames
 
 
-def toml(x, header="", overrides=None):
+HEADER = """\
+# The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
+# foot, played mirrored for the right. Degrees; format in skills::keyframe.
+# Frames: shift the weight onto the right foot, chamber (kicking thigh
+# forward, knee folded, torso leaning over the support foot), strike (knee,
+# hip and ankle at full speed while the support leg extends: the foot passes
+# the bottom of its arc and rises into the ball's lower half), follow,
+# recover, back to the walk's stand (type 0).
+# Written by tools/kick_long_gen.py from a genome that tools/cma_kick.py
+# (CMA-ES, scored by `nao3d bench kick --json`) tuned; the ball place of the
+# approach is long_dist_to_ball / long_rel_desired_pos_y in params/kick.toml.
+# Live figures: docs/BENCHMARKS.md, "Kicks (issue 7)".
+# The frame named "strike" sets the power: passes stretch it
+# (keyframe_pass_table in params/kick.toml).
+"""
+
+
+def toml(x, header=HEADER, overrides=None):
     """The motion file for genome x, with per-type genomes as overrides."""
     f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
     frames = frames_of(x)
@@ -60,7 +115,8 @@ def toml(x, header="", overrides=None):
     out.append("[[abort]]\nwhen = \"tilt_above\"\nvalue = 45.0\n")
     for i, (name, d, sat, j) in enumerate(frames):
         out.append(f"[[frame]]\nname = \"{name}\"\nduration = {d:.3f}")
-        if sat: out.append("saturate = true")
+        if sat:
+            out.append("saturate = true")
         out.append(f"joints = {f(j)}\n")
         for t, fr in sorted(per_type.items()):
             _, dt, _, jt = fr[i]
@@ -71,6 +127,7 @@ def toml(x, header="", overrides=None):
             out.append(f"  joints = {f(diff)}\n")
     return "\n".join(out)
 
+
 if __name__ == "__main__":
     x = json.loads(sys.argv[1]) if len(sys.argv) > 1 else X0
-    sys.stdout.write(toml(x))
+    sys.stdout.write(toml(x[:len(NAMES)]))

@@ -24,6 +24,11 @@ pub struct Tolerances {
     pub rel_desired_pos_y: f64,
     pub kick_ang_error: f64,
     pub kick_ang_region_error: f64,
+    /// The ball's direction off the robot's heading toward the kicking
+    /// foot's side, rad (the keyframe kick's `long_kick_angle_deg`; 0 for
+    /// the IK kick, whose foot path aims): the approach faces the wanted
+    /// direction less this, with the ball's place in the robot's frame.
+    pub kick_angle: f64,
 }
 
 impl Tolerances {
@@ -37,6 +42,7 @@ impl Tolerances {
             rel_desired_pos_y: p.rel_desired_pos_y,
             kick_ang_error: p.kick_ang_error_deg.to_radians(),
             kick_ang_region_error: p.kick_ang_region_error_deg.to_radians(),
+            kick_angle: 0.0,
         }
     }
 
@@ -53,6 +59,7 @@ impl Tolerances {
             rel_desired_pos_y: self.rel_desired_pos_y + d[5],
             kick_ang_error: (self.kick_ang_error + d[6].to_radians()).max(0.0),
             kick_ang_region_error: (self.kick_ang_region_error + d[7].to_radians()).max(0.0),
+            kick_angle: self.kick_angle,
         }
     }
 }
@@ -95,9 +102,10 @@ pub fn approach(
     let region = p.max_kick_angle_deg.to_radians();
     // the foot path serves up to `region`; the robot turns for the rest
     let kick_dir = direction.clamp(-region, region);
-    let turn_needed = direction - kick_dir;
     let side = kicking_side(kick_dir, ball);
     let sign = side.sign();
+    // a kick that sends the ball off the heading: face that much the other way
+    let turn_needed = direction - kick_dir - sign * tol.kick_angle;
     let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
     let mut q = p.clone();
     q.dist_to_ball = tol.dist_to_ball;
@@ -261,6 +269,32 @@ mod tests {
             panic!()
         };
         assert!(c.forward > 0.1, "{c:?}");
+    }
+
+    /// A kick that sends the ball off the heading (outward, toward the
+    /// kicking foot's side): with the ball at the wanted place in front of
+    /// the left foot, the robot kicks once it faces the wanted direction
+    /// less the angle, and turns right (left for the right foot) toward
+    /// that heading while it still faces the wanted direction.
+    #[test]
+    fn an_angled_keyframe_kick_faces_away_by_its_angle() {
+        let (p, t, s) = setup();
+        let a = 0.4;
+        let t = Tolerances { kick_angle: a, ..t };
+        for side in [Side::Left, Side::Right] {
+            let sign = side.sign();
+            let wanted = wanted_ball(&p, &s, sign, Vector2::new(1.0, 0.0))
+                - Vector2::new(s.torso_x, sign * s.foot_separation * 0.5);
+            // the wanted direction is `a` toward the foot's side of the heading
+            assert!(matches!(
+                approach(&p, &t, &s, wanted, sign * a),
+                ApproachStep::Kick { side: k, .. } if k == side
+            ));
+            let ApproachStep::Walk(c) = approach(&p, &t, &s, wanted, 0.0) else {
+                panic!("kicked {side:?} while facing the wanted direction")
+            };
+            assert!(c.turn * sign < -0.05, "{side:?}: {c:?}");
+        }
     }
 
     #[test]

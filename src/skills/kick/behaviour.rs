@@ -312,6 +312,7 @@ fn long_tolerances(skill: &KickSkill, deltas: [f64; 8]) -> Tolerances {
         rel_desired_pos_y: p.long_rel_desired_pos_y,
         min_x: base.min_x - p.dist_to_ball + p.long_dist_to_ball,
         max_x: base.max_x - p.dist_to_ball + p.long_dist_to_ball,
+        kick_angle: p.long_kick_angle_deg.to_radians(),
         ..base
     }
     .with_deltas(deltas)

@@ -58,6 +58,12 @@ pub struct KickParameters {
     /// sole's front edge to the ball centre, and its lateral offset, m.
     pub long_dist_to_ball: f64,
     pub long_rel_desired_pos_y: f64,
+    /// The keyframe kick's ball direction off the robot's heading, toward
+    /// the kicking foot's side (+ = outward), deg: the approach faces this
+    /// much the other way. The peers' strong kicks swing the leg across
+    /// with the hip yaw-pitch and send the ball 20-30 deg off the robot's
+    /// heading (magmaOffenburg's Kick11m KICK_ANGLE, FCP's kick bias).
+    pub long_kick_angle_deg: f64,
     /// Passes by the keyframe kick: (distance m, strike stretch) points
     /// measured live, the nearest one played; the stretch (>= 1)
     /// lengthens its strike frames.
@@ -247,6 +253,7 @@ impl KickParameters {
         let rest = [
             self.long_dist_to_ball,
             self.long_rel_desired_pos_y,
+            self.long_kick_angle_deg,
             self.torso_lean_deg,
             self.torso_forward,
             self.feed_forward,
