@@ -29,10 +29,10 @@ import kick_long_gen as gen
 FALL_PENALTY = 6.0
 HEIGHT_GAIN = 5.0
 BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
-BALL_X0, BALL_LO, BALL_HI = [0.08, 0.02, 20.0], [0.0, -0.08, -10.0], [0.2, 0.08, 40.0]
+BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.06, -0.08, -15.0], [0.2, 0.08, 30.0]
 
 
-def make_data(root, folder, x, base=None, robot_type=0):
+def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
     """A data folder for genome x; with `base` (the type-0 genome), x is
     robot_type's override: frame overrides and a [type.N] ball place."""
     os.makedirs(f"{folder}/motions", exist_ok=True)
@@ -50,7 +50,7 @@ def make_data(root, folder, x, base=None, robot_type=0):
             fh.write(gen.toml(x[:n]))
         else:
             fh.write(gen.toml(base[:n], "", {robot_type: x[:n]}))
-    text = open(f"{root}/params/kick.toml").read()
+    text = kick_toml if kick_toml is not None else open(f"{root}/params/kick.toml").read()
     ball = [min(max(v, lo), hi) for v, lo, hi in zip(x[n:], BALL_LO, BALL_HI)]
     if base is None:
         for name, v in zip(BALL, ball):
@@ -76,7 +76,7 @@ def score(report, trials):
 
 def run(nao3d, args, folder, x, base):
     """`nao3d bench kick --json` on a data folder for genome x: its stdout."""
-    make_data(args.root, folder, x, base, args.type)
+    make_data(args.root, folder, x, base, args.type, args.kick_toml)
     cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
            "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
@@ -99,6 +99,9 @@ def main():
     a.add_argument("--servers", type=int, default=1)
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
+    # the run's params/kick.toml, read once: edits to the worktree's file
+    # during a run must not change (or break) its evaluations
+    args.kick_toml = open(f"{args.root}/params/kick.toml").read()
     os.makedirs(args.out, exist_ok=True)
     lo, hi = gen.LO + BALL_LO, gen.HI + BALL_HI
     x0 = json.loads(open(args.start).read()) if args.start else gen.X0 + BALL_X0
@@ -118,6 +121,7 @@ def main():
     es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma,
                                   {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9})
     best = (-1e9, None)
+    failures = 0
     log = open(f"{args.out}/log.jsonl", "a")
     for g in range(args.generations):
         us = es.ask()
@@ -130,6 +134,11 @@ def main():
             except Exception as e:  # a failed run scores as the worst
                 print("failed:", e, file=sys.stderr)
                 f, mean, falls, z = -10.0, 0.0, args.trials, 0.0
+                failures += 1
+                if failures >= 5:
+                    sys.exit("5 failed evaluations in a row: stopping")
+            else:
+                failures = 0
             fs.append(-f)
             log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, z=z, x=x)) + "\n")
             log.flush()

@@ -64,6 +64,25 @@ impl Tolerances {
     }
 }
 
+impl Tolerances {
+    /// The box grown by `margin` m on each side and the angle errors by
+    /// `angle` rad: the hold box once the robot is in the kick pose. Live,
+    /// the ball's place in the torso frame swings by 2-3 cm while the walk
+    /// stops; with the bare box the approach walked again at every swing
+    /// out of it and the robot never stood the settle time to kick.
+    pub fn widened(self, margin: f64, angle: f64) -> Tolerances {
+        Tolerances {
+            min_x: self.min_x - margin,
+            max_x: self.max_x + margin,
+            min_y: self.min_y - margin,
+            max_y: self.max_y + margin,
+            kick_ang_error: self.kick_ang_error + angle,
+            kick_ang_region_error: self.kick_ang_region_error + angle,
+            ..self
+        }
+    }
+}
+
 /// What the approach wants this cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ApproachStep {
@@ -89,6 +108,26 @@ pub fn kicking_side(direction: f64, ball: Vector2<f64>) -> Side {
     }
 }
 
+/// The foot the approach works for: [`kicking_side`], but a straight kick
+/// keeps `hint` (the foot of the previous cycles) unless the ball lies
+/// more than `side_hysteresis` on the other side. Live, a ball near the
+/// centre line (the keyframe kick's wanted place was about there) flipped
+/// the foot cycle by cycle: the robot walked from one foot's pose to the
+/// other's and never stood to kick.
+pub fn approach_side(
+    p: &KickParameters,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> Side {
+    let region = p.max_kick_angle_deg.to_radians();
+    let kick_dir = direction.clamp(-region, region);
+    match hint {
+        Some(h) if kick_dir.abs() <= 0.15 && ball.y * h.sign() > -p.side_hysteresis => h,
+        _ => kicking_side(kick_dir, ball),
+    }
+}
+
 /// One approach decision. `ball`: the ball centre's ground point in the
 /// torso frame; `direction`: the wanted kick direction relative to the
 /// robot's heading, rad.
@@ -99,10 +138,22 @@ pub fn approach(
     ball: Vector2<f64>,
     direction: f64,
 ) -> ApproachStep {
+    approach_with_side(p, tol, stance, ball, direction, None)
+}
+
+/// [`approach`] with the foot of the previous cycles (see [`approach_side`]).
+pub fn approach_with_side(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> ApproachStep {
     let region = p.max_kick_angle_deg.to_radians();
     // the foot path serves up to `region`; the robot turns for the rest
     let kick_dir = direction.clamp(-region, region);
-    let side = kicking_side(kick_dir, ball);
+    let side = approach_side(p, ball, direction, hint);
     let sign = side.sign();
     // a kick that sends the ball off the heading: face that much the other way
     let turn_needed = direction - kick_dir - sign * tol.kick_angle;
@@ -295,6 +346,53 @@ mod tests {
             };
             assert!(c.turn * sign < -0.05, "{side:?}: {c:?}");
         }
+    }
+
+    /// A ball near the centre line keeps the foot the approach had; only a
+    /// ball well over on the other side changes it.
+    #[test]
+    fn a_straight_kick_keeps_its_foot_near_the_centre_line() {
+        let (p, _, _) = setup();
+        let near = |y| Vector2::new(0.2, y);
+        assert_eq!(approach_side(&p, near(-0.01), 0.0, None), Side::Right);
+        assert_eq!(
+            approach_side(&p, near(-0.01), 0.0, Some(Side::Left)),
+            Side::Left
+        );
+        assert_eq!(
+            approach_side(&p, near(0.03), 0.0, Some(Side::Right)),
+            Side::Right
+        );
+        assert_eq!(
+            approach_side(&p, near(-0.08), 0.0, Some(Side::Left)),
+            Side::Right
+        );
+        assert_eq!(
+            approach_side(&p, near(0.08), 0.0, Some(Side::Right)),
+            Side::Left
+        );
+    }
+
+    /// A ball just outside the box is a walk, inside the widened (hold)
+    /// box a kick.
+    #[test]
+    fn the_hold_box_keeps_a_swaying_ball_in_the_pose() {
+        let (p, t, s) = setup();
+        let wanted = wanted_ball(&p, &s, 1.0, Vector2::new(1.0, 0.0))
+            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        let out = wanted + Vector2::new(t.max_x - t.dist_to_ball + 0.01, 0.0);
+        assert!(matches!(
+            approach(&p, &t, &s, out, 0.0),
+            ApproachStep::Walk(_)
+        ));
+        let hold = t.widened(0.02, 0.05);
+        assert!(matches!(
+            approach(&p, &hold, &s, out, 0.0),
+            ApproachStep::Kick {
+                side: Side::Left,
+                ..
+            }
+        ));
     }
 
     #[test]

@@ -8,12 +8,13 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use super::approach::{approach, ApproachStep, Tolerances};
+use super::approach::{approach_side, approach_with_side, ApproachStep, Tolerances};
 use super::long_kick::LongKickMotion;
 use super::skill::{KickKind, KickSkill};
 use crate::protocol::{Joints, RobotType};
 use crate::skills::joint_control::CYCLE;
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Progress};
+use crate::skills::leg_geometry::Side;
 use crate::skills::walk::{WalkMode, WalkRequest, WalkSkill};
 use crate::world::World;
 
@@ -96,6 +97,11 @@ pub struct KickBehaviour {
     /// Since when the walk has been standing (the body settles before a
     /// kick starts).
     standing_since: Option<f64>,
+    /// The foot the approach is working for (kept near the centre line,
+    /// [`approach_side`]); cleared after each kick.
+    side: Option<Side>,
+    /// The last approach step was the kick pose: the hold box applies.
+    in_pose: bool,
 }
 
 impl KickBehaviour {
@@ -109,6 +115,8 @@ impl KickBehaviour {
             skill,
             state: State::Approach,
             standing_since: None,
+            side: None,
+            in_pose: false,
         }
     }
 
@@ -160,11 +168,22 @@ impl KickBehaviour {
             angular_speed: world.body.gyro.norm(),
         };
         let s = player.step(CYCLE, &body);
-        tracing::debug!(
-            progress = ?s.progress,
-            ball = ?world.ball.relative.map(|b| [b.x, b.y, b.z]),
-            "keyframe kick"
-        );
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            // feet and ball in the torso's ground-aligned frame, for tuning
+            // the strike's contact (foot height, its place against the ball)
+            let r = world.body.orientation.rotation();
+            let at = |b| {
+                let p = r * world.body.poses.get(b).pos;
+                [p.x, p.y, p.z]
+            };
+            tracing::debug!(
+                progress = ?s.progress,
+                ball = ?world.ball.relative.map(|b| { let p = r * b; [p.x, p.y, p.z] }),
+                left_foot = ?at(crate::world::robot_model::Body::LeftFoot),
+                right_foot = ?at(crate::world::robot_model::Body::RightFoot),
+                "keyframe kick"
+            );
+        }
         match s.progress {
             Progress::Running { .. } => Some((s.targets, s.speeds)),
             Progress::Finished | Progress::Aborted { .. } => {
@@ -228,6 +247,8 @@ impl KickBehaviour {
             State::Done { since } => {
                 if now - since > REARM_AFTER && !world.fallen {
                     self.state = State::Approach;
+                    self.side = None;
+                    self.in_pose = false;
                 }
                 (stand(walk), None)
             }
@@ -243,23 +264,40 @@ impl KickBehaviour {
                     })
                     .map(|b| Vector2::new(b.x, b.y));
                 let (Some(ball), false) = (ball, world.fallen) else {
+                    tracing::debug!(
+                        seen = ?world.ball.time_since_seen(now),
+                        fallen = world.fallen,
+                        "kick approach: no recent ball"
+                    );
                     return (stand(walk), None);
                 };
                 let heading = world.torso_heading().unwrap_or(0.0);
                 let relative = wrap(order.direction - heading);
                 let stretch = self.keyframe_stretch(order.kind);
-                let tolerances = if stretch.is_some() {
-                    &self.long_tolerances
+                let mut tolerances = if stretch.is_some() {
+                    self.long_tolerances
                 } else {
-                    &self.tolerances
+                    self.tolerances
                 };
-                match approach(
-                    self.skill.parameters(),
-                    tolerances,
-                    self.skill.stance(),
-                    ball,
+                let p = self.skill.parameters();
+                if self.in_pose {
+                    // the hold box (Tolerances::widened)
+                    tolerances = tolerances.widened(p.hold_margin, p.hold_angle_deg.to_radians());
+                }
+                let hint = self.side;
+                self.side = Some(approach_side(p, ball, relative, hint));
+                let step =
+                    approach_with_side(p, &tolerances, self.skill.stance(), ball, relative, hint);
+                self.in_pose = matches!(step, ApproachStep::Kick { .. });
+                tracing::debug!(
+                    ball_x = ball.x,
+                    ball_y = ball.y,
                     relative,
-                ) {
+                    ?step,
+                    standing = ?self.standing_since,
+                    "kick approach"
+                );
+                match step {
                     ApproachStep::Walk(c) => {
                         let mut t = walk.step(WalkRequest::Walk(c), gyro).targets;
                         t[crate::protocol::JointId::HeadPitch] = Some(head);

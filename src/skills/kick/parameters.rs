@@ -80,6 +80,14 @@ pub struct KickParameters {
     /// circle of this radius (torso centre to ball), m.
     pub orbit_above_deg: f64,
     pub orbit_radius: f64,
+    /// A straight kick keeps the foot it approached with until the ball
+    /// lies this far on the other side of the torso's centre line, m.
+    pub side_hysteresis: f64,
+    /// Once in the kick pose, the ball may leave the box by this much (m)
+    /// and the heading the angle errors by this much (deg) before the
+    /// approach walks again.
+    pub hold_margin: f64,
+    pub hold_angle_deg: f64,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -274,6 +282,15 @@ impl KickParameters {
         ];
         if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
             return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
+        }
+        for (name, v, hi) in [
+            ("side_hysteresis", self.side_hysteresis, 0.2),
+            ("hold_margin", self.hold_margin, 0.1),
+            ("hold_angle_deg", self.hold_angle_deg, 20.0),
+        ] {
+            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                return Err(format!("{name}: must be in [0, {hi}]"));
+            }
         }
         if rest.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());
