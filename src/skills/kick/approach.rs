@@ -354,23 +354,16 @@ mod tests {
     fn a_straight_kick_keeps_its_foot_near_the_centre_line() {
         let (p, _, _) = setup();
         let near = |y| Vector2::new(0.2, y);
-        assert_eq!(approach_side(&p, near(-0.01), 0.0, None), Side::Right);
-        assert_eq!(
-            approach_side(&p, near(-0.01), 0.0, Some(Side::Left)),
-            Side::Left
-        );
-        assert_eq!(
-            approach_side(&p, near(0.03), 0.0, Some(Side::Right)),
-            Side::Right
-        );
-        assert_eq!(
-            approach_side(&p, near(-0.08), 0.0, Some(Side::Left)),
-            Side::Right
-        );
-        assert_eq!(
-            approach_side(&p, near(0.08), 0.0, Some(Side::Right)),
-            Side::Left
-        );
+        let (l, r) = (Some(Side::Left), Some(Side::Right));
+        for (y, hint, side) in [
+            (-0.01, None, Side::Right),
+            (-0.01, l, Side::Left),
+            (0.03, r, Side::Right),
+            (-0.08, l, Side::Right),
+            (0.08, r, Side::Left),
+        ] {
+            assert_eq!(approach_side(&p, near(y), 0.0, hint), side, "{y} {hint:?}");
+        }
     }
 
     /// A ball just outside the box is a walk, inside the widened (hold)
