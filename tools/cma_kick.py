@@ -10,8 +10,8 @@ params/kick.toml) and is scored by N kicks:
             - FALL_PENALTY (6 m) * falls / N - 0.1 * median |direction error|
 
 (the height term rewards the lofted kick the search is after; the ball
-place's distance gene is kept >= 0: a search once learned to walk the ball
-along, which the bench counts as travel)
+place's distance gene is kept >= 0.06 m: nearer, the approach walks into the
+ball before the kick starts, which the bench counts as travel)
 
   tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
   tools/cma_kick.py --type 1 --base type0.json --start type0.json ...   # type 1's overrides
@@ -97,6 +97,7 @@ def main():
     a.add_argument("--out", required=True)
     a.add_argument("--eval", help="JSON genome: score it once (--trials kicks) and print the rows")
     a.add_argument("--servers", type=int, default=1)
+    a.add_argument("--free", help="comma-separated gene names to search; the rest stay at --start")
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
     # the run's params/kick.toml, read once: edits to the worktree's file
@@ -115,9 +116,16 @@ def main():
                            for c, v in zip(report["columns"], r["values"])))
         print("score %.3f mean %.3f falls %d max_z %.3f" % score(report, args.trials))
         return
-    # search in [0, 1] per coordinate
-    to_u = lambda x: [(v - l) / (h - l) for v, l, h in zip(x, lo, hi)]
-    to_x = lambda u: [l + min(max(v, 0.0), 1.0) * (h - l) for v, l, h in zip(u, lo, hi)]
+    # search in [0, 1] per free coordinate
+    names = gen.NAMES + BALL
+    free = [names.index(n) for n in args.free.split(",")] if args.free else list(range(len(names)))
+    to_u = lambda x: [(x[i] - lo[i]) / (hi[i] - lo[i]) for i in free]
+
+    def to_x(u):
+        x = list(x0)
+        for i, v in zip(free, u):
+            x[i] = lo[i] + min(max(v, 0.0), 1.0) * (hi[i] - lo[i])
+        return x
     es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma,
                                   {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9})
     best = (-1e9, None)

@@ -26,19 +26,19 @@ import json, sys
 NAMES = ["shift_roll", "shift_dur", "sup_hip", "sup_knee",
          "ch_hip", "ch_knee", "ch_ankle", "ch_dur", "ch_sup_hip", "ch_sup_knee", "ch_lean", "ch_roll",
          "st_hip", "st_knee", "st_ankle", "st_yaw", "st_dur", "st_sup_hip", "st_sup_knee", "st_lean",
-         "arm", "follow_dur", "recover_dur"]
+         "arm", "follow_dur", "recover_dur", "back_dur", "rec_lean"]
 X0 = [14.0, 0.40, 20.0, -50.0,
       55.0, -120.0, 20.0, 0.25, 30.0, -55.0, 20.0, 2.0,
       80.0, -10.0, 20.0, -15.0, 0.10, 10.0, -25.0, 10.0,
-      30.0, 0.20, 0.60]
+      30.0, 0.20, 0.60, 0.4, 0.0]
 LO = [6, 0.15, 0, -90,
       0, -130, -40, 0.08, -10, -110, -10, -6,
       20, -60, -45, -60, 0.03, -25, -90, -15,
-      0, 0.05, 0.3]
+      0, 0.05, 0.3, 0.2, -10]
 HI = [22, 0.8, 50, -10,
       90, -40, 70, 0.5, 60, -5, 45, 8,
       100, 0, 70, 0, 0.3, 60, 0, 40,
-      90, 0.5, 1.0]
+      90, 0.5, 1.0, 1.2, 30]
 
 # the walk's stand (type 0): hip 25.2, knee -65.4, ankle 40.2, hip roll 3.6
 STAND = dict(hip=25.2, knee=-65.4, ankle=40.2, roll=3.6)
@@ -76,11 +76,13 @@ def frames_of(x):
         right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
         right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"])))
     frames.append(("follow", p["follow_dur"], True, dict()))
+    # recover with the torso leaning rec_lean forward over the feet: live,
+    # the strike's reaction left the torso behind the feet (a backward fall)
     frames.append(("recover", p["recover_dur"], True, dict(
-        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
+        hip_pitch=clamp(sh + p["rec_lean"], -25, 100), knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
         left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
         shoulder_pitch=-90)))
-    frames.append(("shift_back", 0.4, True, dict(
+    frames.append(("shift_back", p["back_dur"], True, dict(
         left_hip_roll=-STAND["roll"], right_hip_roll=STAND["roll"],
         left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
         hip_pitch=STAND["hip"], knee_pitch=STAND["knee"], ankle_pitch=STAND["ankle"])))
