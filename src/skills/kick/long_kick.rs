@@ -82,33 +82,33 @@ mod tests {
             torso_tilt: 0.0,
             angular_speed: 0.0,
         };
-        let mut min = Joints::<Option<f64>>::default();
+        let mut max = Joints::<Option<f64>>::default();
         for n in 1..1000 {
             let s = p.step(CYCLE, &body);
             for (j, v) in s.targets.iter() {
                 if let Some(v) = v {
-                    min[j] = Some(min[j].map_or(*v, |m: f64| m.min(*v)));
+                    max[j] = Some(max[j].map_or(*v, |m: f64| m.max(*v)));
                 }
             }
             if s.progress == Progress::Finished {
-                return (n, min);
+                return (n, max);
             }
         }
         panic!("the kick never ends");
     }
 
-    /// The built-in file loads; the left kick draws the left leg back (hip
-    /// pitch below its stance value), the mirrored one the right leg; a
-    /// softer strike takes longer.
+    /// The built-in file loads; the left kick swings the left leg forward
+    /// (its hip pitch peaks above the support leg's), the mirrored one the
+    /// right leg; a softer strike takes longer.
     #[test]
     fn builtin_kick_swings_the_named_leg_and_scales() {
         let m = LongKickMotion::builtin();
         let t = RobotType::ALL[0];
         let (n_left, left) = play(&mut m.player(t, Side::Left, 1.0));
         let (_, right) = play(&mut m.player(t, Side::Right, 1.0));
-        let back = |j: &Joints<Option<f64>>, id| j[id].unwrap_or(0.0);
-        assert!(back(&left, JointId::LeftHipPitch) < back(&left, JointId::RightHipPitch));
-        assert!(back(&right, JointId::RightHipPitch) < back(&right, JointId::LeftHipPitch));
+        let peak = |j: &Joints<Option<f64>>, id| j[id].unwrap_or(0.0);
+        assert!(peak(&left, JointId::LeftHipPitch) > peak(&left, JointId::RightHipPitch));
+        assert!(peak(&right, JointId::RightHipPitch) > peak(&right, JointId::LeftHipPitch));
         let (n_soft, _) = play(&mut m.player(t, Side::Left, 3.0));
         assert!(n_soft > n_left, "{n_soft} vs {n_left}");
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("motions");
