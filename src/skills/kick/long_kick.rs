@@ -7,11 +7,15 @@
 //! the path needs, and the joints' speed limit (6.14 rad/s) capped it at
 //! 2-2.6 m of ball travel live (docs/BENCHMARKS.md, issue 7). The long
 //! kicks of this league (magmaOffenburg's Kick11m, UT Austin Villa's
-//! optimized kicks) take their power from the whole leg instead: the
-//! weight shifted onto the support foot, the kicking leg drawn far back,
-//! then hip, knee and ankle driven at full speed together; the foot path
-//! is whatever that gives, and an optimizer (CMA-ES over the file's
+//! optimized kicks, FCP's kick motion) take their power from the whole leg
+//! instead: the weight shifted onto the support foot, the kicking thigh
+//! raised with the knee folded (the chamber), then hip, knee and ankle
+//! driven at full speed together while the support leg extends; the foot
+//! path is whatever that gives, and an optimizer (CMA-ES over the file's
 //! values, scored by `nao3d bench kick`) finds where it meets the ball.
+//! Live, the found strike lofts the ball (its centre up to 0.45 m on type
+//! 0) and doubles the travel of session 2's draw-back-and-swing motion,
+//! whose ball only rolled (docs/BENCHMARKS.md, issue 7).
 //! The motion is written for the left foot and played mirrored for the
 //! right one.
 //!
