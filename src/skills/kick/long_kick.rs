@@ -14,8 +14,8 @@
 //! path is whatever that gives, and an optimizer (CMA-ES over the file's
 //! values, scored by `nao3d bench kick`) finds where it meets the ball.
 //! Live, the found strike lofts the ball (its centre up to 0.45 m on type
-//! 0) and doubles the travel of session 2's draw-back-and-swing motion,
-//! whose ball only rolled (docs/BENCHMARKS.md, issue 7).
+//! 0) and goes about 5 m, where session 2's draw-back-and-swing motion
+//! rolled it 3.2-3.9 m (docs/BENCHMARKS.md, issue 7).
 //! The motion is written for the left foot and played mirrored for the
 //! right one.
 //!
