@@ -389,11 +389,12 @@ mod tests {
 
     #[test]
     fn overrides_unknown_fields_and_bad_values() {
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwind_back = 0.123\n");
+        // (the file has [type.3] and [type.4] blocks of its own)
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwind_back = 0.123\n");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::ALL[3]).wind_back, 0.123);
-        assert_ne!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwobble = 1.0\n");
+        assert_eq!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
+        assert_ne!(set.for_type(RobotType::ALL[1]).wind_back, 0.123);
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwobble = 1.0\n");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_KICK_TOML}\n[type.9]\nwind_back = 0.1\n");
