@@ -24,6 +24,11 @@ pub struct Tolerances {
     pub rel_desired_pos_y: f64,
     pub kick_ang_error: f64,
     pub kick_ang_region_error: f64,
+    /// The ball's direction off the robot's heading toward the kicking
+    /// foot's side, rad (the keyframe kick's `long_kick_angle_deg`; 0 for
+    /// the IK kick, whose foot path aims): the approach faces the wanted
+    /// direction less this, with the ball's place in the robot's frame.
+    pub kick_angle: f64,
 }
 
 impl Tolerances {
@@ -37,6 +42,7 @@ impl Tolerances {
             rel_desired_pos_y: p.rel_desired_pos_y,
             kick_ang_error: p.kick_ang_error_deg.to_radians(),
             kick_ang_region_error: p.kick_ang_region_error_deg.to_radians(),
+            kick_angle: 0.0,
         }
     }
 
@@ -53,6 +59,26 @@ impl Tolerances {
             rel_desired_pos_y: self.rel_desired_pos_y + d[5],
             kick_ang_error: (self.kick_ang_error + d[6].to_radians()).max(0.0),
             kick_ang_region_error: (self.kick_ang_region_error + d[7].to_radians()).max(0.0),
+            kick_angle: self.kick_angle,
+        }
+    }
+}
+
+impl Tolerances {
+    /// The box grown by `margin` m on each side and the angle errors by
+    /// `angle` rad: the hold box once the robot is in the kick pose. Live,
+    /// the ball's place in the torso frame swings by 2-3 cm while the walk
+    /// stops; with the bare box the approach walked again at every swing
+    /// out of it and the robot never stood the settle time to kick.
+    pub fn widened(self, margin: f64, angle: f64) -> Tolerances {
+        Tolerances {
+            min_x: self.min_x - margin,
+            max_x: self.max_x + margin,
+            min_y: self.min_y - margin,
+            max_y: self.max_y + margin,
+            kick_ang_error: self.kick_ang_error + angle,
+            kick_ang_region_error: self.kick_ang_region_error + angle,
+            ..self
         }
     }
 }
@@ -82,6 +108,26 @@ pub fn kicking_side(direction: f64, ball: Vector2<f64>) -> Side {
     }
 }
 
+/// The foot the approach works for: [`kicking_side`], but a straight kick
+/// keeps `hint` (the foot of the previous cycles) unless the ball lies
+/// more than `side_hysteresis` on the other side. Live, a ball near the
+/// centre line (the keyframe kick's wanted place was about there) flipped
+/// the foot cycle by cycle: the robot walked from one foot's pose to the
+/// other's and never stood to kick.
+pub fn approach_side(
+    p: &KickParameters,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> Side {
+    let region = p.max_kick_angle_deg.to_radians();
+    let kick_dir = direction.clamp(-region, region);
+    match hint {
+        Some(h) if kick_dir.abs() <= 0.15 && ball.y * h.sign() > -p.side_hysteresis => h,
+        _ => kicking_side(kick_dir, ball),
+    }
+}
+
 /// One approach decision. `ball`: the ball centre's ground point in the
 /// torso frame; `direction`: the wanted kick direction relative to the
 /// robot's heading, rad.
@@ -92,12 +138,25 @@ pub fn approach(
     ball: Vector2<f64>,
     direction: f64,
 ) -> ApproachStep {
+    approach_with_side(p, tol, stance, ball, direction, None)
+}
+
+/// [`approach`] with the foot of the previous cycles (see [`approach_side`]).
+pub fn approach_with_side(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> ApproachStep {
     let region = p.max_kick_angle_deg.to_radians();
     // the foot path serves up to `region`; the robot turns for the rest
     let kick_dir = direction.clamp(-region, region);
-    let turn_needed = direction - kick_dir;
-    let side = kicking_side(kick_dir, ball);
+    let side = approach_side(p, ball, direction, hint);
     let sign = side.sign();
+    // a kick that sends the ball off the heading: face that much the other way
+    let turn_needed = direction - kick_dir - sign * tol.kick_angle;
     let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
     let mut q = p.clone();
     q.dist_to_ball = tol.dist_to_ball;
@@ -261,6 +320,72 @@ mod tests {
             panic!()
         };
         assert!(c.forward > 0.1, "{c:?}");
+    }
+
+    /// A kick that sends the ball off the heading (outward, toward the
+    /// kicking foot's side): with the ball at the wanted place in front of
+    /// the left foot, the robot kicks once it faces the wanted direction
+    /// less the angle, and turns right (left for the right foot) toward
+    /// that heading while it still faces the wanted direction.
+    #[test]
+    fn an_angled_keyframe_kick_faces_away_by_its_angle() {
+        let (p, t, s) = setup();
+        let a = 0.4;
+        let t = Tolerances { kick_angle: a, ..t };
+        for side in [Side::Left, Side::Right] {
+            let sign = side.sign();
+            let wanted = wanted_ball(&p, &s, sign, Vector2::new(1.0, 0.0))
+                - Vector2::new(s.torso_x, sign * s.foot_separation * 0.5);
+            // the wanted direction is `a` toward the foot's side of the heading
+            assert!(matches!(
+                approach(&p, &t, &s, wanted, sign * a),
+                ApproachStep::Kick { side: k, .. } if k == side
+            ));
+            let ApproachStep::Walk(c) = approach(&p, &t, &s, wanted, 0.0) else {
+                panic!("kicked {side:?} while facing the wanted direction")
+            };
+            assert!(c.turn * sign < -0.05, "{side:?}: {c:?}");
+        }
+    }
+
+    /// A ball near the centre line keeps the foot the approach had; only a
+    /// ball well over on the other side changes it.
+    #[test]
+    fn a_straight_kick_keeps_its_foot_near_the_centre_line() {
+        let (p, _, _) = setup();
+        let near = |y| Vector2::new(0.2, y);
+        let (l, r) = (Some(Side::Left), Some(Side::Right));
+        for (y, hint, side) in [
+            (-0.01, None, Side::Right),
+            (-0.01, l, Side::Left),
+            (0.03, r, Side::Right),
+            (-0.08, l, Side::Right),
+            (0.08, r, Side::Left),
+        ] {
+            assert_eq!(approach_side(&p, near(y), 0.0, hint), side, "{y} {hint:?}");
+        }
+    }
+
+    /// A ball just outside the box is a walk, inside the widened (hold)
+    /// box a kick.
+    #[test]
+    fn the_hold_box_keeps_a_swaying_ball_in_the_pose() {
+        let (p, t, s) = setup();
+        let wanted = wanted_ball(&p, &s, 1.0, Vector2::new(1.0, 0.0))
+            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        let out = wanted + Vector2::new(t.max_x - t.dist_to_ball + 0.01, 0.0);
+        assert!(matches!(
+            approach(&p, &t, &s, out, 0.0),
+            ApproachStep::Walk(_)
+        ));
+        let hold = t.widened(0.02, 0.05);
+        assert!(matches!(
+            approach(&p, &hold, &s, out, 0.0),
+            ApproachStep::Kick {
+                side: Side::Left,
+                ..
+            }
+        ));
     }
 
     #[test]

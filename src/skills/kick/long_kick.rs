@@ -7,11 +7,15 @@
 //! the path needs, and the joints' speed limit (6.14 rad/s) capped it at
 //! 2-2.6 m of ball travel live (docs/BENCHMARKS.md, issue 7). The long
 //! kicks of this league (magmaOffenburg's Kick11m, UT Austin Villa's
-//! optimized kicks) take their power from the whole leg instead: the
-//! weight shifted onto the support foot, the kicking leg drawn far back,
-//! then hip, knee and ankle driven at full speed together; the foot path
-//! is whatever that gives, and an optimizer (CMA-ES over the file's
+//! optimized kicks, FCP's kick motion) take their power from the whole leg
+//! instead: the weight shifted onto the support foot, the kicking thigh
+//! raised with the knee folded (the chamber), then hip, knee and ankle
+//! driven at full speed together while the support leg extends; the foot
+//! path is whatever that gives, and an optimizer (CMA-ES over the file's
 //! values, scored by `nao3d bench kick`) finds where it meets the ball.
+//! Live, the found strike lofts the ball (its centre up to 0.45 m on type
+//! 0) and goes about 5 m, where session 2's draw-back-and-swing motion
+//! rolled it 3.2-3.9 m (docs/BENCHMARKS.md, issue 7).
 //! The motion is written for the left foot and played mirrored for the
 //! right one.
 //!
@@ -82,33 +86,33 @@ mod tests {
             torso_tilt: 0.0,
             angular_speed: 0.0,
         };
-        let mut min = Joints::<Option<f64>>::default();
+        let mut max = Joints::<Option<f64>>::default();
         for n in 1..1000 {
             let s = p.step(CYCLE, &body);
             for (j, v) in s.targets.iter() {
                 if let Some(v) = v {
-                    min[j] = Some(min[j].map_or(*v, |m: f64| m.min(*v)));
+                    max[j] = Some(max[j].map_or(*v, |m: f64| m.max(*v)));
                 }
             }
             if s.progress == Progress::Finished {
-                return (n, min);
+                return (n, max);
             }
         }
         panic!("the kick never ends");
     }
 
-    /// The built-in file loads; the left kick draws the left leg back (hip
-    /// pitch below its stance value), the mirrored one the right leg; a
-    /// softer strike takes longer.
+    /// The built-in file loads; the left kick swings the left leg forward
+    /// (its hip pitch peaks above the support leg's), the mirrored one the
+    /// right leg; a softer strike takes longer.
     #[test]
     fn builtin_kick_swings_the_named_leg_and_scales() {
         let m = LongKickMotion::builtin();
         let t = RobotType::ALL[0];
         let (n_left, left) = play(&mut m.player(t, Side::Left, 1.0));
         let (_, right) = play(&mut m.player(t, Side::Right, 1.0));
-        let back = |j: &Joints<Option<f64>>, id| j[id].unwrap_or(0.0);
-        assert!(back(&left, JointId::LeftHipPitch) < back(&left, JointId::RightHipPitch));
-        assert!(back(&right, JointId::RightHipPitch) < back(&right, JointId::LeftHipPitch));
+        let peak = |j: &Joints<Option<f64>>, id| j[id].unwrap_or(0.0);
+        assert!(peak(&left, JointId::LeftHipPitch) > peak(&left, JointId::RightHipPitch));
+        assert!(peak(&right, JointId::RightHipPitch) > peak(&right, JointId::LeftHipPitch));
         let (n_soft, _) = play(&mut m.player(t, Side::Left, 3.0));
         assert!(n_soft > n_left, "{n_soft} vs {n_left}");
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("motions");

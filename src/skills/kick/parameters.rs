@@ -57,6 +57,12 @@ pub struct KickParameters {
     /// sole's front edge to the ball centre, and its lateral offset, m.
     pub long_dist_to_ball: f64,
     pub long_rel_desired_pos_y: f64,
+    /// The keyframe kick's ball direction off the robot's heading, toward
+    /// the kicking foot's side (+ = outward), deg: the approach faces this
+    /// much the other way. The peers' strong kicks swing the leg across
+    /// with the hip yaw-pitch and send the ball 20-30 deg off the robot's
+    /// heading (magmaOffenburg's Kick11m KICK_ANGLE, FCP's kick bias).
+    pub long_kick_angle_deg: f64,
     /// Passes by the keyframe kick: (distance m, strike stretch) points
     /// measured live, the nearest one played; the stretch (>= 1)
     /// lengthens its strike frames.
@@ -73,6 +79,14 @@ pub struct KickParameters {
     /// circle of this radius (torso centre to ball), m.
     pub orbit_above_deg: f64,
     pub orbit_radius: f64,
+    /// A straight kick keeps the foot it approached with until the ball
+    /// lies this far on the other side of the torso's centre line, m.
+    pub side_hysteresis: f64,
+    /// Once in the kick pose, the ball may leave the box by this much (m)
+    /// and the heading the angle errors by this much (deg) before the
+    /// approach walks again.
+    pub hold_margin: f64,
+    pub hold_angle_deg: f64,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -246,6 +260,7 @@ impl KickParameters {
         let rest = [
             self.long_dist_to_ball,
             self.long_rel_desired_pos_y,
+            self.long_kick_angle_deg,
             self.torso_lean_deg,
             self.torso_forward,
             self.feed_forward,
@@ -266,6 +281,15 @@ impl KickParameters {
         ];
         if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
             return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
+        }
+        for (name, v, hi) in [
+            ("side_hysteresis", self.side_hysteresis, 0.2),
+            ("hold_margin", self.hold_margin, 0.1),
+            ("hold_angle_deg", self.hold_angle_deg, 20.0),
+        ] {
+            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                return Err(format!("{name}: must be in [0, {hi}]"));
+            }
         }
         if rest.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());
@@ -325,11 +349,12 @@ mod tests {
 
     #[test]
     fn overrides_unknown_fields_and_bad_values() {
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwind_back = 0.123\n");
+        // (the file has [type.3] and [type.4] blocks of its own)
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwind_back = 0.123\n");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::ALL[3]).wind_back, 0.123);
-        assert_ne!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.3]\nwobble = 1.0\n");
+        assert_eq!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
+        assert_ne!(set.for_type(RobotType::ALL[1]).wind_back, 0.123);
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwobble = 1.0\n");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_KICK_TOML}\n[type.9]\nwind_back = 0.1\n");
