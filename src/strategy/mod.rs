@@ -385,10 +385,9 @@ mod tests {
     #[test]
     fn the_player_at_the_ball_keeps_it_until_a_teammate_is_clearly_nearer() {
         let (mut s, mut w) = lone_player_seeing_the_ball(BehaviourParams::builtin(), "0.7 0 -40");
-        assert!(
-            matches!(s.decide(&w).order, Order::WalkTo { .. }),
-            "nearest alone"
-        );
+        // going to the ball: a shot (walk behind it or kick), not standing
+        let at_ball = |o: Order| matches!(o, Order::WalkTo { .. } | Order::Kick(_));
+        assert!(at_ball(s.decide(&w).order), "nearest alone");
         // teammate 8 comes a little nearer the ball than this player
         let mate = |d: f64, bearing: f64| {
             format!(
@@ -411,7 +410,7 @@ mod tests {
             "{theirs} {mine}"
         );
         // this player keeps the ball ...
-        assert!(matches!(s.decide(&w).order, Order::WalkTo { .. }));
+        assert!(at_ball(s.decide(&w).order));
         // ... which a player that did not have it would leave to 8
         let (mut fresh, _) = lone_player_seeing_the_ball(BehaviourParams::builtin(), "0.7 0 -40");
         assert_eq!(fresh.decide(&w).order, Order::Stand);

@@ -80,6 +80,17 @@ pub enum HoldPose {
     Crouch,
 }
 
+impl HoldPose {
+    /// The player's fixed order: never strategy's, whose normal play sends
+    /// a lone player to the ball (and shoots).
+    pub fn order(self) -> crate::strategy::Order {
+        match self {
+            HoldPose::Stand => crate::strategy::Order::Stand,
+            HoldPose::Crouch => crate::strategy::Order::Crouch,
+        }
+    }
+}
+
 /// One trial's measurements, by column.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BenchRow {
@@ -534,9 +545,7 @@ fn run_stand(a: StandArgs) -> ExitCode {
         Ok(d) => d,
         Err(code) => return code,
     };
-    if a.pose == HoldPose::Crouch {
-        data.order = Some(crate::strategy::Order::Crouch);
-    }
+    data.order = Some(a.pose.order());
     let bench = StandBench {
         robot_type: a.robot_type,
         seconds: a.seconds,
@@ -585,6 +594,9 @@ pub(crate) mod tests {
             pose: a.pose,
         };
         assert_eq!(b.settings(&[])["pose"], "crouch");
+        // both poses are fixed orders, the stand too
+        assert_eq!(HoldPose::Stand.order(), crate::strategy::Order::Stand);
+        assert_eq!(HoldPose::Crouch.order(), crate::strategy::Order::Crouch);
     }
 
     #[test]
