@@ -160,7 +160,7 @@ impl GetUpTrack {
 const FALL_TIMEOUT: f64 = 5.0;
 
 /// One get-up trial: the [`GetUpTrack`] until the robot stood, lay longer
-/// than `limit`, or did not fall within [`FALL_TIMEOUT`].
+/// than `limit`, or did not fall within `FALL_TIMEOUT`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GetUpTrial {
     pub track: GetUpTrack,

@@ -65,14 +65,6 @@ impl KickOrder {
     }
 }
 
-/// Seconds after a kick before the behaviour may kick again (the ball
-/// must have come to rest or been placed anew).
-const REARM_AFTER: f64 = 5.0;
-/// A ball seen longer ago than this is not used for the approach, s.
-const BALL_MAX_AGE: f64 = 0.5;
-/// The walk stands this long before a kick starts, s.
-const SETTLE: f64 = 0.4;
-
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum State {
     Approach,
@@ -245,7 +237,7 @@ impl KickBehaviour {
                 (stand(walk), None)
             }
             State::Done { since } => {
-                if now - since > REARM_AFTER && !world.fallen {
+                if now - since > self.skill.parameters().rearm_after && !world.fallen {
                     self.state = State::Approach;
                     self.side = None;
                     self.in_pose = false;
@@ -260,7 +252,7 @@ impl KickBehaviour {
                         world
                             .ball
                             .time_since_seen(now)
-                            .is_some_and(|a| a <= BALL_MAX_AGE)
+                            .is_some_and(|a| a <= self.skill.parameters().ball_max_age)
                     })
                     .map(|b| Vector2::new(b.x, b.y));
                 let (Some(ball), false) = (ball, world.fallen) else {
@@ -305,7 +297,8 @@ impl KickBehaviour {
                     }
                     ApproachStep::Kick { side, direction } => {
                         let fresh = world.ball.time_since_seen(now).is_some_and(|a| a <= 0.1);
-                        let settled = self.standing_since.is_some_and(|s| now - s >= SETTLE);
+                        let settle = self.skill.parameters().settle_time;
+                        let settled = self.standing_since.is_some_and(|s| now - s >= settle);
                         if settled && fresh {
                             tracing::info!(
                                 time = now,

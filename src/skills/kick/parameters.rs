@@ -87,6 +87,14 @@ pub struct KickParameters {
     /// approach walks again.
     pub hold_margin: f64,
     pub hold_angle_deg: f64,
+    /// The walk stands this long in the kick pose before the kick starts,
+    /// s (the body settles).
+    pub settle_time: f64,
+    /// After a kick, this long before the behaviour may kick again, s (the
+    /// ball must have come to rest or been placed anew).
+    pub rearm_after: f64,
+    /// A ball seen longer ago than this is not used for the approach, s.
+    pub ball_max_age: f64,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -286,6 +294,9 @@ impl KickParameters {
             ("side_hysteresis", self.side_hysteresis, 0.2),
             ("hold_margin", self.hold_margin, 0.1),
             ("hold_angle_deg", self.hold_angle_deg, 20.0),
+            ("settle_time", self.settle_time, 3.0),
+            ("rearm_after", self.rearm_after, 30.0),
+            ("ball_max_age", self.ball_max_age, 5.0),
         ] {
             if !(v.is_finite() && (0.0..=hi).contains(&v)) {
                 return Err(format!("{name}: must be in [0, {hi}]"));
@@ -365,6 +376,19 @@ mod tests {
         let text = DEFAULT_KICK_TOML.replace("wind_back = ", "wind_backs = ");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().starts_with("k.toml:"), "{e}");
+        // the behaviour's timings are data too, and checked
+        let p = KickParameterSet::builtin();
+        assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 0.4);
+        for bad in [
+            "settle_time = -0.1",
+            "rearm_after = 1e9",
+            "ball_max_age = nan",
+        ] {
+            let text = format!("{DEFAULT_KICK_TOML}\n[type.1]\n{bad}\n");
+            let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+            let field = bad.split(' ').next().unwrap_or("");
+            assert!(e.to_string().contains(field), "{bad}: {e}");
+        }
     }
 
     #[test]
