@@ -43,6 +43,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use super::leg_geometry::{LegGeometry, Side};
 use crate::protocol::{JointId, Joints};
 
+use crate::world::angle::wrap_angle as wrap;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 /// Slack on joint ranges when judging a solution, rad.
@@ -192,16 +193,6 @@ fn rot_x(a: f64) -> Rotation3<f64> {
 
 fn rot_y(a: f64) -> Rotation3<f64> {
     Rotation3::from_axis_angle(&Vector3::y_axis(), a)
-}
-
-/// Angle into (-π, π].
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w <= -PI {
-        w + 2.0 * PI
-    } else {
-        w
-    }
 }
 
 /// The joint centres of one leg in the torso frame.

@@ -18,6 +18,7 @@ use crate::data_file::{load_checked, parse_checked, ConfigError, Validate};
 use crate::setplay::roles::GOALIE;
 use crate::skills::kick::{KickKind, KickOrder};
 use crate::skills::walk::Pose2;
+use crate::world::angle::wrap_angle;
 use crate::world::World;
 
 /// The tunables of `params/behaviour.toml`.
@@ -122,9 +123,7 @@ pub fn shoot(
         let r = p.position() - ball;
         let along = r.dot(&u);
         let lateral = (u.x * r.y - u.y * r.x).abs();
-        let heading_error = (p.heading - direction + std::f64::consts::PI)
-            .rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
+        let heading_error = wrap_angle(p.heading - direction);
         // about shot_from behind it: nearer, the kick's approach walks
         // into the ball (live: a passer 0.23 m behind pushed it and fell)
         along < -(params.shot_from - 0.15)

@@ -20,6 +20,7 @@ use super::players::{BrainFactory, PlayerSpec};
 use crate::protocol::RobotType;
 use crate::skills::walk::{Pose2, WalkCommand};
 use crate::strategy::Order;
+use crate::world::angle::wrap_angle as wrap;
 
 /// Which way to walk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -163,16 +164,6 @@ pub fn pose_target(start: [f64; 3], index: usize) -> Pose2 {
         start[1] + POSE_DISTANCE * dir.sin(),
         heading,
     )
-}
-
-/// Wraps an angle to (-pi, pi].
-fn wrap(a: f64) -> f64 {
-    let r = a.rem_euclid(std::f64::consts::TAU);
-    if r > std::f64::consts::PI {
-        r - std::f64::consts::TAU
-    } else {
-        r
-    }
 }
 
 /// Measures one walk from the monitor: along/lateral displacement in the

@@ -15,6 +15,7 @@
 //! The training-only `mypos`/`myorien`/`ballpos` entries
 //! ([`crate::protocol::TrainingTruth`]) are never read here.
 
+pub mod angle;
 pub mod ball;
 pub mod body;
 pub mod field;

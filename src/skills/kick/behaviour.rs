@@ -16,6 +16,7 @@ use crate::skills::joint_control::CYCLE;
 use crate::skills::keyframe::{BodyState, KeyframePlayer, Progress};
 use crate::skills::leg_geometry::Side;
 use crate::skills::walk::{WalkMode, WalkRequest, WalkSkill};
+use crate::world::angle::wrap_angle as wrap;
 use crate::world::World;
 
 /// What to kick, where.
@@ -349,20 +350,9 @@ fn long_tolerances(skill: &KickSkill, deltas: [f64; 8]) -> Tolerances {
     .with_deltas(deltas)
 }
 
-/// An angle into (-pi, pi].
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let r = a.rem_euclid(t);
-    if r > std::f64::consts::PI {
-        r - t
-    } else {
-        r
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{wrap, KickKind, KickOrder};
+    use super::{KickKind, KickOrder};
 
     #[test]
     fn kick_orders_parse_and_bad_ones_are_refused() {
@@ -375,12 +365,5 @@ mod tests {
         for bad in ["", "pass", "pass:-1", "pass:x", "long@", "long@nan", "shot"] {
             assert!(KickOrder::parse(bad).is_err(), "{bad:?}");
         }
-    }
-
-    #[test]
-    fn wrap_keeps_angles_in_range() {
-        assert!((wrap(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
-        assert!((wrap(-0.5) + 0.5).abs() < 1e-12);
-        assert!((wrap(7.0) - (7.0 - std::f64::consts::TAU)).abs() < 1e-12);
     }
 }

@@ -17,7 +17,7 @@
 //! Pure: no state but the arrived flag, no allocation. Tunables in
 //! `params/walk_to.toml`.
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::path::Path;
 
 use nalgebra::{Point2, Vector2};
@@ -25,6 +25,7 @@ use serde::Deserialize;
 
 use super::footsteps::WalkCommand;
 use crate::data_file::{load_checked, parse_checked, ConfigError, Validate};
+pub use crate::world::angle::wrap_angle;
 
 /// A pose on the field: position (m) and heading (rad, 0 = towards the
 /// opponent goal, counter-clockwise positive), team frame.
@@ -173,16 +174,6 @@ impl Validate for WalkToParams {
             return Err("the minimum speeds must not exceed the maxima".to_owned());
         }
         Ok(())
-    }
-}
-
-/// `a` wrapped into (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w <= -PI {
-        w + 2.0 * PI
-    } else {
-        w
     }
 }
 
@@ -377,6 +368,7 @@ fn limit_translation(forward: f64, left: f64, p: &WalkToParams) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     const DT: f64 = 0.02;
 
@@ -487,13 +479,6 @@ mod tests {
         let text = DEFAULT_WALK_TO_TOML.replace("near_distance = 0.4", "near_distance = 2.0");
         let e = WalkToParams::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("near_distance"), "{e}");
-    }
-
-    #[test]
-    fn wraps_angles() {
-        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(0.5 - 4.0 * PI) - 0.5).abs() < 1e-12);
     }
 
     #[test]
