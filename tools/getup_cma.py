@@ -18,8 +18,13 @@ Per type (session 3's way): --override-type T searches that type's
 durations only); --start-type K seeds the search with type K's values (a
 rise that works for another type); --also front:1 scores extra trials on
 another side with the same files (type 3's face-down rise ends in the back
-rise). Use 2-3 --trials: one-trial searches overfit. The emitted file has
-no comments: put the header back before committing.
+rise). Use 2-3 --trials: one-trial searches overfit. --direct (face down)
+scores a rise that goes over the head onto the back (the bench's
+max_forward_z over 0) worse than any that stays face down, standing or not:
+a search for a direct rise where the somersault plus the back rise is a
+local optimum (types 1 and 3). The emitted file keeps the base file's
+comment header (the lines before the first key); comments further down are
+not kept.
 """
 import argparse, copy, json, os, shutil, subprocess, sys, tomllib
 
@@ -146,6 +151,27 @@ def emit(motion):
     return "\n".join(out) + "\n"
 
 
+def header(text):
+    """The comment lines (and blank lines) before a TOML text's first key."""
+    out = []
+    for line in text.splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            break
+        out.append(line)
+    return "\n".join(out).rstrip() + "\n" if any(out) else ""
+
+
+def trial_score(v, direct):
+    """Fitness of one bench row (GETUP_COLUMNS values; lower is better)."""
+    over = direct and len(v) > 6 and (v[6] if v[6] is not None else -1.0) > 0.0
+    if over:
+        # 8-10: worse than failing face down (5-9.5), graded by how far over
+        return 8.0 + 2.0 * max(0.0, min(1.0, v[6]))
+    if v[0] == 1.0:
+        return v[1]
+    return 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
+
+
 def apply(base, space, p, override_type=None):
     """The base motion with the values `p`; with `override_type`, as a
     [[frame.override]] for that type only (replacing one it had)."""
@@ -198,6 +224,8 @@ def main():
     ap.add_argument("--trials", type=int, default=1)
     ap.add_argument("--start-type", type=int, default=None,
                     help="start from the values this type plays (default: the searched type's)")
+    ap.add_argument("--direct", action="store_true",
+                    help="face down: score going over the head onto the back worst")
     ap.add_argument("--also", default="",
                     help="extra sides scored with the same files, SIDE:TRIALS,... (a type-3 "
                          "front rise that passes through lying face up also needs the back's)")
@@ -215,6 +243,8 @@ def main():
         shutil.copy(os.path.join(a.work, "motions", name), base_path)
     with open(base_path, "rb") as fh:
         base = tomllib.load(fh)
+    with open(base_path) as fh:
+        head = header(fh.read())
     types = [int(t) for t in a.types.split(",")]
     if a.override_type is not None:
         types = [a.override_type]
@@ -231,7 +261,7 @@ def main():
 
     def score(p):
         with open(os.path.join(a.work, "motions", name), "w") as fh:
-            fh.write(emit(apply(base, space, p, a.override_type)))
+            fh.write(head + emit(apply(base, space, p, a.override_type)))
         total, rows = 0.0, []
         runs = [(a.side, a.trials)] + [(x.split(":")[0], int(x.split(":")[1]))
                                        for x in a.also.split(",") if x]
@@ -246,10 +276,7 @@ def main():
                 return 1e3, []
             for v in vs:
                 rows.append(v)
-                if v[0] == 1.0:
-                    total += v[1]
-                else:
-                    total += 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
+                total += trial_score(v, a.direct and side == "front")
         return total / max(1, len(rows)), rows
 
     es = cma.CMAEvolutionStrategy(enc(p0), a.sigma,
@@ -265,7 +292,8 @@ def main():
             f, rows = score(p)
             fs.append(f)
             n += 1
-            ok = "".join("1" if r and r[0] == 1.0 else "0" for r in rows)
+            ok = "".join(("v" if len(r) > 6 and r[6] > 0.0 else "")
+                         + ("1" if r and r[0] == 1.0 else "0") for r in rows)
             print(n, round(f, 3), ok, [round(r[1], 2) if r[0] == 1.0 else None for r in rows],
                   file=log, flush=True)
             if f < fb:
@@ -275,7 +303,7 @@ def main():
         es.tell(xs, fs)
     p = json.load(open(best_path))["p"]
     with open(os.path.join(a.work, "motions", name), "w") as fh:
-        fh.write(emit(apply(base, space, p, a.override_type)))
+        fh.write(head + emit(apply(base, space, p, a.override_type)))
     print("final", fb, file=log, flush=True)
 
 

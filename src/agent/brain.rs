@@ -321,6 +321,9 @@ impl Brain {
     /// One cycle of fall handling: the targets (and feed-forward speeds)
     /// that override the skills', or `None` when the skills own the joints.
     fn fall_handling(&mut self, order: Order) -> Option<FallTargets> {
+        // game time on skills::getup's debug lines (to line them up with a
+        // bench's monitor trace)
+        let _span = tracing::debug_span!("fall", t = self.world.game.game_time).entered();
         let tilt = (self.fall.up.z / self.fall.up.norm().max(1e-9))
             .clamp(-1.0, 1.0)
             .acos();

@@ -15,6 +15,8 @@
 //!   |<------upright------+                  |   +--on a side--> Rolling --done--> Settling
 //!   |                                       +-- attempt failed (aborted / still lying)
 //!   +<---- upright -------------------- GaveUp (after max_attempts; retries after a pause)
+//!   +<-- upright for recovered_after -- Recovered <--upright-- Rising done
+//!                                          | falling / lying again: the attempts go on counting
 //!
 //!  Protecting / Settling --half up (35-65 deg) for half_up_timeout--> Rising(the lean's side)
 //! ```
@@ -28,7 +30,12 @@
 //! timeout: a rise that fails can leave the body sitting or kneeling, steady
 //! between the falling and lying tilts, where the lying-only start would
 //! wait for ever; after `half_up_timeout` the rise for the side the body
-//! leans to starts from there (an attempt like any other).
+//! leans to starts from there (an attempt like any other). Why `Recovered`:
+//! a rise can end upright by the tilt but low (squatting, 0.26 m) and tip
+//! over again a moment later; counted afresh from every such fall, the
+//! attempts never reached the limit (seen live: seven rises in 10 s, none
+//! standing). The count now lasts until the body has stood for
+//! `recovered_after`.
 
 use std::path::Path;
 
@@ -119,6 +126,10 @@ pub struct GetUpParams {
     pub max_attempts: u32,
     /// Pause after `max_attempts` failed attempts before trying again, s.
     pub give_up_pause: f64,
+    /// Upright this long after a rise before the attempts count from zero
+    /// again, s: a rise that ends upright but tips over again at once is a
+    /// failed attempt, not a new fall.
+    pub recovered_after: f64,
     /// Longest time half up ([`Posture::Falling`]: neither upright nor
     /// lying) before the rise for the lean starts anyway, s. A failed rise
     /// can leave the body sitting or kneeling, steady, at 35-65 deg; the
@@ -227,6 +238,8 @@ pub enum GetUp {
     Protecting {
         player: KeyframePlayer,
         half_up_for: f64,
+        /// Attempts since the body last stood for `recovered_after`.
+        attempts: u32,
     },
     /// Lying; waiting to be still for `settle_time`. `half_up_for` as in
     /// `Protecting`.
@@ -248,6 +261,9 @@ pub enum GetUp {
     },
     /// Out of attempts: lying still for `give_up_pause`.
     GaveUp { waited: f64 },
+    /// Upright after a rise, other skills own the joints again; a fall
+    /// within `recovered_after` goes on counting `attempts`.
+    Recovered { attempts: u32, upright_for: f64 },
 }
 
 /// What the state machine sees each cycle.
@@ -274,11 +290,57 @@ fn hold(body: &BodyState) -> PlayerStep {
 impl GetUp {
     /// Whether fall handling owns the joints.
     pub fn is_active(&self) -> bool {
-        !matches!(self, GetUp::Idle)
+        !matches!(self, GetUp::Idle | GetUp::Recovered { .. })
+    }
+
+    /// The state's name, the motion frame playing (rising, rolling) and the
+    /// attempts so far, for the debug log.
+    fn phase(&self) -> (&'static str, Option<usize>, u32) {
+        match self {
+            GetUp::Idle => ("idle", None, 0),
+            GetUp::Protecting { attempts, .. } => ("protecting", None, *attempts),
+            GetUp::Settling { attempts, .. } => ("settling", None, *attempts),
+            GetUp::Rolling { player, attempts } => ("rolling", player.frame(), *attempts),
+            GetUp::Rising {
+                player,
+                from,
+                attempts,
+            } => (
+                match from {
+                    RiseFrom::Front => "rising front",
+                    RiseFrom::Back => "rising back",
+                },
+                player.frame(),
+                *attempts,
+            ),
+            GetUp::GaveUp { .. } => ("gave up", None, 0),
+            GetUp::Recovered { attempts, .. } => ("recovered", None, *attempts),
+        }
     }
 
     /// One cycle: the next state and this cycle's targets.
     pub fn step(
+        self,
+        input: &GetUpInput<'_>,
+        motions: &GetUpMotions,
+        params: &GetUpParams,
+    ) -> (GetUp, GetUpOutput) {
+        let before = self.phase();
+        let (next, out) = self.transition(input, motions, params);
+        let after = next.phase();
+        if after != before {
+            tracing::debug!(
+                state = after.0,
+                frame = after.1,
+                attempts = after.2,
+                posture = ?input.posture,
+                "getup"
+            );
+        }
+        (next, out)
+    }
+
+    fn transition(
         self,
         input: &GetUpInput<'_>,
         motions: &GetUpMotions,
@@ -347,41 +409,80 @@ impl GetUp {
                 Posture::Upright => (GetUp::Idle, None),
             }
         };
+        // upright again: counted afresh only once it has stood for
+        // recovered_after (a rise that tips over at once is no new fall)
+        let upright = |attempts: u32| {
+            if attempts == 0 {
+                GetUp::Idle
+            } else {
+                GetUp::Recovered {
+                    attempts,
+                    upright_for: 0.0,
+                }
+            }
+        };
+        // not upright, from Idle or Recovered
+        let fallen = |attempts: u32| match posture {
+            Posture::Falling { .. } => {
+                let (player, out) = play(KeyframePlayer::start(
+                    &motions.protect,
+                    input.robot_type,
+                    false,
+                ));
+                (
+                    GetUp::Protecting {
+                        player,
+                        half_up_for: half_up(0.0),
+                        attempts,
+                    },
+                    Some(out),
+                )
+            }
+            _ => settling(attempts),
+        };
         match self {
             GetUp::Idle => match posture {
                 Posture::Upright => (GetUp::Idle, None),
-                Posture::Falling { .. } => {
-                    let (player, out) = play(KeyframePlayer::start(
-                        &motions.protect,
-                        input.robot_type,
-                        false,
-                    ));
-                    (
-                        GetUp::Protecting {
-                            player,
-                            half_up_for: half_up(0.0),
-                        },
-                        Some(out),
-                    )
+                _ => fallen(0),
+            },
+            GetUp::Recovered {
+                attempts,
+                upright_for,
+            } => match posture {
+                Posture::Upright => {
+                    let upright_for = upright_for + input.dt;
+                    if upright_for >= params.recovered_after {
+                        (GetUp::Idle, None)
+                    } else {
+                        (
+                            GetUp::Recovered {
+                                attempts,
+                                upright_for,
+                            },
+                            None,
+                        )
+                    }
                 }
-                _ => settling(0),
+                _ => fallen(attempts),
             },
             GetUp::Protecting {
                 player,
                 half_up_for,
+                attempts,
             } => match posture {
-                Posture::Upright => (GetUp::Idle, None),
-                p if p.is_lying() => settling(0),
+                Posture::Upright => (upright(attempts), None),
+                p if p.is_lying() => settling(attempts),
                 _ => {
                     let half_up_for = half_up(half_up_for);
                     if stuck(half_up_for) {
-                        return attempt(0);
+                        return attempt(attempts);
                     }
                     let (player, out) = play(player);
                     (
                         GetUp::Protecting {
                             player,
                             half_up_for,
+                            attempts,
                         },
                         Some(out),
                     )
@@ -393,7 +494,7 @@ impl GetUp {
                 half_up_for,
             } => {
                 if posture == Posture::Upright {
-                    return (GetUp::Idle, None);
+                    return (upright(attempts), None);
                 }
                 if attempts >= params.max_attempts {
                     return (GetUp::GaveUp { waited: 0.0 }, Some(hold(body)));
@@ -438,7 +539,9 @@ impl GetUp {
                         },
                         Some(out),
                     ),
-                    Progress::Finished if posture == Posture::Upright => (GetUp::Idle, Some(out)),
+                    Progress::Finished if posture == Posture::Upright => {
+                        (upright(attempts), Some(out))
+                    }
                     Progress::Finished | Progress::Aborted { .. } => {
                         (settling(attempts).0, Some(out))
                     }
@@ -549,7 +652,14 @@ mod tests {
         // the world reports odd postures during the motion: ignored
         r.step(Posture::FallenBack, &b);
         r.finish_motion(Posture::Upright, &b);
-        assert!(matches!(r.state, GetUp::Idle), "{:?}", r.state);
+        // up: the other skills own the joints again
+        assert!(
+            matches!(r.state, GetUp::Recovered { attempts: 1, .. }),
+            "{:?}",
+            r.state
+        );
+        assert!(!r.state.is_active());
+        assert!(r.step(Posture::Upright, &b).is_none());
     }
 
     #[test]
@@ -637,6 +747,46 @@ mod tests {
             "{:?}",
             r.state
         );
+    }
+
+    #[test]
+    fn a_rise_that_tips_over_at_once_counts_toward_the_limit() {
+        let mut r = Run::new();
+        let b = body(0.0);
+        let p = r.params;
+        let tip_cycles = ((p.recovered_after / CYCLE) as usize)
+            .saturating_sub(5)
+            .max(1);
+        r.step(Posture::FallenFront, &b);
+        for attempt in 1..=p.max_attempts {
+            r.settle(Posture::FallenFront, &b);
+            assert_rising(&r.state, RiseFrom::Front, attempt);
+            // the rise ends upright (by the tilt) ...
+            r.finish_motion(Posture::Upright, &b);
+            assert!(!r.state.is_active(), "{:?}", r.state);
+            // ... but low, and it tips over before recovered_after
+            for _ in 0..tip_cycles {
+                assert!(r.step(Posture::Upright, &b).is_none());
+            }
+            r.step(Posture::Falling { forward: true }, &b);
+            r.step(Posture::FallenFront, &b);
+        }
+        // the limit holds: no fifth rise, a pause
+        r.step(Posture::FallenFront, &b);
+        assert!(matches!(r.state, GetUp::GaveUp { .. }), "{:?}", r.state);
+        // standing long enough starts the count afresh
+        let mut r = Run::new();
+        r.step(Posture::FallenFront, &b);
+        r.settle(Posture::FallenFront, &b);
+        r.finish_motion(Posture::Upright, &b);
+        let recovered_cycles = (p.recovered_after / CYCLE).ceil() as usize;
+        for _ in 0..recovered_cycles + 1 {
+            r.step(Posture::Upright, &b);
+        }
+        assert!(matches!(r.state, GetUp::Idle), "{:?}", r.state);
+        r.step(Posture::FallenFront, &b);
+        r.settle(Posture::FallenFront, &b);
+        assert_rising(&r.state, RiseFrom::Front, 1);
     }
 
     fn assert_rising(state: &GetUp, want_from: RiseFrom, want_attempts: u32) {

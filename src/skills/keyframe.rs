@@ -671,6 +671,11 @@ impl KeyframePlayer {
         self.elapsed
     }
 
+    /// Index of the frame playing now; `None` past the last one.
+    pub fn frame(&self) -> Option<usize> {
+        self.frame_at(self.elapsed)
+    }
+
     /// Index of the frame playing at motion time `t`.
     fn frame_at(&self, t: f64) -> Option<usize> {
         // a hair of slack: a clock summed from 0.02 steps lands on a frame

@@ -79,13 +79,14 @@ pub struct GetUpArgs {
 }
 
 /// The get-up bench's columns (the runner appends `wall_s`).
-pub const GETUP_COLUMNS: [&str; 6] = [
+pub const GETUP_COLUMNS: [&str; 7] = [
     "success",
     "time_s",
     "lying_episodes",
     "fall_s",
     "max_z_m",
     "min_forward_z",
+    "max_forward_z",
 ];
 
 /// One get-up trial, measured from monitor samples.
@@ -108,6 +109,9 @@ pub struct GetUpTrack {
     /// Lowest z of the torso's forward axis after lying: -1 = it has been
     /// face down (a roll from the back worked), +1 face up all along.
     pub min_forward_z: f64,
+    /// Highest z of the torso's forward axis after lying: from face down,
+    /// over 0 means the rise went over the head onto the back.
+    pub max_forward_z: f64,
 }
 
 impl GetUpTrack {
@@ -116,6 +120,7 @@ impl GetUpTrack {
     pub fn add(&mut self, time: f64, z: f64, up_z: f64) {
         if self.start.is_none() {
             self.min_forward_z = 1.0;
+            self.max_forward_z = -1.0;
         }
         self.start.get_or_insert(time);
         let lying = z < AgentPose::FALLEN_HEIGHT;
@@ -141,6 +146,15 @@ impl GetUpTrack {
         let since = *self.standing_since.get_or_insert(time);
         if time - since >= STAND_HOLD - 1e-9 {
             self.time = Some(since - lying_at);
+        }
+    }
+
+    /// Takes the z of the torso's forward axis of the sample just added:
+    /// its range from lying until standing.
+    pub fn add_forward(&mut self, forward_z: f64) {
+        if self.lying_at.is_some() && self.time.is_none() {
+            self.min_forward_z = self.min_forward_z.min(forward_z);
+            self.max_forward_z = self.max_forward_z.max(forward_z);
         }
     }
 
@@ -170,10 +184,17 @@ pub struct GetUpTrial {
 impl RobotTrack for GetUpTrial {
     fn add(&mut self, s: &Snapshot, p: &AgentPose) -> bool {
         let track = &mut self.track;
+        // RUST_LOG=nao3d::trainer::getup_bench=trace: the torso each
+        // sample, to see where a failing rise goes
+        tracing::trace!(
+            t = s.time,
+            z = p.position.z,
+            up_z = p.up.z,
+            forward_z = p.forward.z,
+            "torso"
+        );
         track.add(s.time, p.position.z, p.up.z);
-        if track.lying_at.is_some() && track.time.is_none() {
-            track.min_forward_z = track.min_forward_z.min(p.forward.z);
-        }
+        track.add_forward(p.forward.z);
         if track.time.is_some() {
             return true;
         }
@@ -196,6 +217,7 @@ impl RobotTrack for GetUpTrial {
             fall_s,
             track.max_z,
             track.min_forward_z,
+            track.max_forward_z,
         ]
     }
 }
@@ -349,6 +371,30 @@ mod tests {
         assert!(t.time.is_none());
         feed(&mut t, time, 3.2, 0.34, 0.99);
         assert!(t.time.is_some());
+    }
+
+    #[test]
+    fn a_rise_over_the_head_shows_in_the_forward_axis_range() {
+        let mut t = GetUpTrack::default();
+        let sample = |t: &mut GetUpTrack, time: f64, z: f64, up_z: f64, fwd: f64| {
+            t.add(time, z, up_z);
+            t.add_forward(fwd);
+        };
+        sample(&mut t, 0.0, 0.36, 1.0, 0.5); // standing: not counted
+        sample(&mut t, 0.04, 0.1, 0.0, -1.0); // face down
+        assert_eq!((t.min_forward_z, t.max_forward_z), (-1.0, -1.0));
+        sample(&mut t, 0.08, 0.2, -1.0, 0.0); // head down
+        sample(&mut t, 0.12, 0.1, 0.0, 0.9); // onto the back
+        assert_eq!((t.min_forward_z, t.max_forward_z), (-1.0, 0.9));
+        let mut time = 0.16;
+        while t.time.is_none() && time < 2.0 {
+            sample(&mut t, time, 0.36, 1.0, 0.1);
+            time += 0.04;
+        }
+        assert!(t.time.is_some());
+        // after standing: no longer counted
+        sample(&mut t, time, 0.1, 0.0, 1.0);
+        assert_eq!(t.max_forward_z, 0.9);
     }
 
     #[test]
