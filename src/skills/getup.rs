@@ -122,6 +122,11 @@ pub struct GetUpParams {
     /// start sooner (live: 0.08 s faster, no failure more).
     pub back_still_below_deg_per_s: f64,
     pub back_settle_time: f64,
+    /// Per robot type 0-4: start the face-down rise as soon as the body
+    /// lies face down, without waiting to be still. A type whose rise
+    /// copes with the bounce gains the wait (type 2: 0.12 s, live), others
+    /// fail more from a rocking start (types 0 and 4, live).
+    pub front_at_once: [bool; 5],
     /// Attempts (rises and rolls) before pausing.
     pub max_attempts: u32,
     /// Pause after `max_attempts` failed attempts before trying again, s.
@@ -348,7 +353,11 @@ impl GetUp {
     ) -> (GetUp, GetUpOutput) {
         let body = input.body;
         let posture = input.posture;
-        let (still_below, settle_time) = if posture == Posture::FallenBack {
+        let at_once = posture == Posture::FallenFront
+            && params.front_at_once[usize::from(input.robot_type.id())];
+        let (still_below, settle_time) = if at_once {
+            (f64::INFINITY, 0.0)
+        } else if posture == Posture::FallenBack {
             (params.back_still_below_deg_per_s, params.back_settle_time)
         } else {
             (params.still_below_deg_per_s, params.settle_time)
@@ -584,6 +593,7 @@ mod tests {
         state: GetUp,
         motions: GetUpMotions,
         params: GetUpParams,
+        robot_type: RobotType,
     }
 
     impl Run {
@@ -592,6 +602,7 @@ mod tests {
                 state: GetUp::Idle,
                 motions: GetUpMotions::builtin().unwrap(),
                 params: params(),
+                robot_type: RobotType::ALL[0],
             }
         }
 
@@ -599,7 +610,7 @@ mod tests {
             let input = GetUpInput {
                 posture,
                 body,
-                robot_type: RobotType::ALL[0],
+                robot_type: self.robot_type,
                 dt: CYCLE,
             };
             let state = std::mem::replace(&mut self.state, GetUp::Idle);
@@ -699,6 +710,27 @@ mod tests {
         };
         assert_eq!(cycles_to_rise(Posture::FallenBack), Some(2));
         assert_eq!(cycles_to_rise(Posture::FallenFront), None);
+    }
+
+    #[test]
+    fn a_type_marked_at_once_rises_face_down_without_waiting() {
+        let mut p = params();
+        p.front_at_once = [false, false, true, false, false];
+        let rocking = body(200f64.to_radians());
+        let cycles_to_rise = |t: usize, posture: Posture| {
+            let mut r = Run::new();
+            r.params = p;
+            r.robot_type = RobotType::ALL[t];
+            (1..100).find(|_| {
+                r.step(posture, &rocking);
+                matches!(r.state, GetUp::Rising { .. })
+            })
+        };
+        // Idle -> Settling, then at once
+        assert_eq!(cycles_to_rise(2, Posture::FallenFront), Some(2));
+        assert_eq!(cycles_to_rise(0, Posture::FallenFront), None);
+        // face up it waits as every type does
+        assert_eq!(cycles_to_rise(2, Posture::FallenBack), None);
     }
 
     #[test]
