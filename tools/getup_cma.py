@@ -169,6 +169,10 @@ def trial_score(v, direct):
         return 8.0 + 2.0 * max(0.0, min(1.0, v[6]))
     if v[0] == 1.0:
         return v[1]
+    if direct and len(v) > 7:
+        # stayed face down and failed: how near upright it came (a headstand
+        # is high but not upright), 5-9
+        return 5.0 + 2.0 * (1.0 - max(-1.0, min(1.0, v[7])))
     return 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
 
 

@@ -79,7 +79,7 @@ pub struct GetUpArgs {
 }
 
 /// The get-up bench's columns (the runner appends `wall_s`).
-pub const GETUP_COLUMNS: [&str; 7] = [
+pub const GETUP_COLUMNS: [&str; 8] = [
     "success",
     "time_s",
     "lying_episodes",
@@ -87,6 +87,7 @@ pub const GETUP_COLUMNS: [&str; 7] = [
     "max_z_m",
     "min_forward_z",
     "max_forward_z",
+    "max_up_z",
 ];
 
 /// One get-up trial, measured from monitor samples.
@@ -112,6 +113,9 @@ pub struct GetUpTrack {
     /// Highest z of the torso's forward axis after lying: from face down,
     /// over 0 means the rise went over the head onto the back.
     pub max_forward_z: f64,
+    /// Most upright after lying, until standing: the cosine of the
+    /// smallest tilt (a failed rise that came near upright scores near 1).
+    pub max_up_z: f64,
 }
 
 impl GetUpTrack {
@@ -121,6 +125,7 @@ impl GetUpTrack {
         if self.start.is_none() {
             self.min_forward_z = 1.0;
             self.max_forward_z = -1.0;
+            self.max_up_z = -1.0;
         }
         self.start.get_or_insert(time);
         let lying = z < AgentPose::FALLEN_HEIGHT;
@@ -138,6 +143,7 @@ impl GetUpTrack {
             return;
         }
         self.max_z = self.max_z.max(z);
+        self.max_up_z = self.max_up_z.max(up_z);
         let standing = z > STAND_HEIGHT && up_z >= STAND_TILT_DEG.to_radians().cos();
         if !standing {
             self.standing_since = None;
@@ -218,6 +224,7 @@ impl RobotTrack for GetUpTrial {
             track.max_z,
             track.min_forward_z,
             track.max_forward_z,
+            track.max_up_z,
         ]
     }
 }
@@ -356,6 +363,7 @@ mod tests {
         assert!((got - (stood - 1.0)).abs() < 1e-9, "{got}");
         assert_eq!(t.lying_episodes, 1);
         assert!((t.max_z - 0.35).abs() < 1e-12);
+        assert!((t.max_up_z - 0.99).abs() < 1e-12, "{}", t.max_up_z);
     }
 
     #[test]
