@@ -15,7 +15,8 @@ The best candidate is kept in WORK/best.json and WORK/motions/.
 
 Per type (session 3's way): --override-type T searches that type's
 [[frame.override]]s; --spec front_dur/back_dur retimes a working rise (the
-durations only); --start-type K seeds the search with type K's values (a
+durations only; back_end: the face-up rise's rise and stand frames only);
+--start-type K seeds the search with type K's values (a
 rise that works for another type); --also front:1 scores extra trials on
 another side with the same files (type 3's face-down rise ends in the back
 rise). Use 2-3 --trials: one-trial searches overfit. --direct (face down)
@@ -113,6 +114,9 @@ SPECS = {
 # retimes it: 6-8 values instead of 20-30)
 for _side in ("front", "back"):
     SPECS[_side + "_dur"] = [s for s in SPECS[_side] if s[1] == "duration"]
+# the end of the face-up rise only (rise and stand): a rise that gets up but
+# tips back over in its stand (type 1)
+SPECS["back_end"] = [s for s in SPECS["back"] if s[0] in ("rise", "stand")]
 
 
 def fmt(v):
