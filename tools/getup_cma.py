@@ -15,11 +15,17 @@ The best candidate is kept in WORK/best.json and WORK/motions/.
 
 Per type (session 3's way): --override-type T searches that type's
 [[frame.override]]s; --spec front_dur/back_dur retimes a working rise (the
-durations only); --start-type K seeds the search with type K's values (a
+durations only; back_end: the face-up rise's rise and stand frames only);
+--start-type K seeds the search with type K's values (a
 rise that works for another type); --also front:1 scores extra trials on
 another side with the same files (type 3's face-down rise ends in the back
-rise). Use 2-3 --trials: one-trial searches overfit. The emitted file has
-no comments: put the header back before committing.
+rise). Use 2-3 --trials: one-trial searches overfit. --direct (face down)
+scores a rise that goes over the head onto the back (the bench's
+max_forward_z over 0) worse than any that stays face down, standing or not:
+a search for a direct rise where the somersault plus the back rise is a
+local optimum (types 1 and 3). The emitted file keeps the base file's
+comment header (the lines before the first key); comments further down are
+not kept.
 """
 import argparse, copy, json, os, shutil, subprocess, sys, tomllib
 
@@ -108,6 +114,9 @@ SPECS = {
 # retimes it: 6-8 values instead of 20-30)
 for _side in ("front", "back"):
     SPECS[_side + "_dur"] = [s for s in SPECS[_side] if s[1] == "duration"]
+# the end of the face-up rise only (rise and stand): a rise that gets up but
+# tips back over in its stand (type 1)
+SPECS["back_end"] = [s for s in SPECS["back"] if s[0] in ("rise", "stand")]
 
 
 def fmt(v):
@@ -144,6 +153,31 @@ def emit(motion):
                 else:
                     out.append(f"{k} = {json.dumps(v) if isinstance(v, list) else fmt(v)}")
     return "\n".join(out) + "\n"
+
+
+def header(text):
+    """The comment lines (and blank lines) before a TOML text's first key."""
+    out = []
+    for line in text.splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            break
+        out.append(line)
+    return "\n".join(out).rstrip() + "\n" if any(out) else ""
+
+
+def trial_score(v, direct):
+    """Fitness of one bench row (GETUP_COLUMNS values; lower is better)."""
+    over = direct and len(v) > 6 and (v[6] if v[6] is not None else -1.0) > 0.0
+    if over:
+        # 8-10: worse than failing face down (5-9.5), graded by how far over
+        return 8.0 + 2.0 * max(0.0, min(1.0, v[6]))
+    if v[0] == 1.0:
+        return v[1]
+    if direct and len(v) > 7:
+        # stayed face down and failed: how near upright it came (a headstand
+        # is high but not upright), 5-9
+        return 5.0 + 2.0 * (1.0 - max(-1.0, min(1.0, v[7])))
+    return 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
 
 
 def apply(base, space, p, override_type=None):
@@ -198,6 +232,8 @@ def main():
     ap.add_argument("--trials", type=int, default=1)
     ap.add_argument("--start-type", type=int, default=None,
                     help="start from the values this type plays (default: the searched type's)")
+    ap.add_argument("--direct", action="store_true",
+                    help="face down: score going over the head onto the back worst")
     ap.add_argument("--also", default="",
                     help="extra sides scored with the same files, SIDE:TRIALS,... (a type-3 "
                          "front rise that passes through lying face up also needs the back's)")
@@ -215,6 +251,8 @@ def main():
         shutil.copy(os.path.join(a.work, "motions", name), base_path)
     with open(base_path, "rb") as fh:
         base = tomllib.load(fh)
+    with open(base_path) as fh:
+        head = header(fh.read())
     types = [int(t) for t in a.types.split(",")]
     if a.override_type is not None:
         types = [a.override_type]
@@ -231,7 +269,7 @@ def main():
 
     def score(p):
         with open(os.path.join(a.work, "motions", name), "w") as fh:
-            fh.write(emit(apply(base, space, p, a.override_type)))
+            fh.write(head + emit(apply(base, space, p, a.override_type)))
         total, rows = 0.0, []
         runs = [(a.side, a.trials)] + [(x.split(":")[0], int(x.split(":")[1]))
                                        for x in a.also.split(",") if x]
@@ -246,10 +284,7 @@ def main():
                 return 1e3, []
             for v in vs:
                 rows.append(v)
-                if v[0] == 1.0:
-                    total += v[1]
-                else:
-                    total += 5.0 + 10.0 * max(0.0, 0.45 - (v[4] or 0.0))
+                total += trial_score(v, a.direct and side == "front")
         return total / max(1, len(rows)), rows
 
     es = cma.CMAEvolutionStrategy(enc(p0), a.sigma,
@@ -265,7 +300,8 @@ def main():
             f, rows = score(p)
             fs.append(f)
             n += 1
-            ok = "".join("1" if r and r[0] == 1.0 else "0" for r in rows)
+            ok = "".join(("v" if len(r) > 6 and r[6] > 0.0 else "")
+                         + ("1" if r and r[0] == 1.0 else "0") for r in rows)
             print(n, round(f, 3), ok, [round(r[1], 2) if r[0] == 1.0 else None for r in rows],
                   file=log, flush=True)
             if f < fb:
@@ -275,7 +311,7 @@ def main():
         es.tell(xs, fs)
     p = json.load(open(best_path))["p"]
     with open(os.path.join(a.work, "motions", name), "w") as fh:
-        fh.write(emit(apply(base, space, p, a.override_type)))
+        fh.write(head + emit(apply(base, space, p, a.override_type)))
     print("final", fb, file=log, flush=True)
 
 
