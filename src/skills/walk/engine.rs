@@ -593,11 +593,13 @@ impl WalkEngine {
             self.params.torso_pitch_deg + self.params.torso_pitch_deg_per_mps * self.step_speed();
         let torso_ground = Isometry2::new(self.com(), yaw)
             * Isometry2::translation(self.params.torso_offset_x, 0.0);
+        let torso_height = self.params.torso_height
+            + self.params.torso_height_per_mps * self.step_speed().max(0.0);
         let torso = Isometry3::from_parts(
             Translation3::new(
                 torso_ground.translation.x,
                 torso_ground.translation.y,
-                self.params.torso_height,
+                torso_height,
             ),
             UnitQuaternion::from_euler_angles(0.0, pitch_deg.to_radians(), yaw),
         );
@@ -1032,6 +1034,41 @@ mod tests {
             "forward: {fast} deg"
         );
         assert!(jump < 1.0, "the lean changes smoothly: {jump} deg a cycle");
+    }
+
+    #[test]
+    fn the_torso_rises_with_the_forward_speed_only() {
+        let mut p = engine().parameters().clone();
+        p.torso_height_per_mps = 0.05;
+        let height = |cmd: WalkCommand| {
+            let mut e = WalkEngine::new(p.clone(), DT);
+            let mut out = e.step(WalkRequest::Walk(cmd));
+            for _ in 0..300 {
+                out = e.step(WalkRequest::Walk(cmd));
+            }
+            // a planted foot is flat on the ground, turned about z only:
+            // the torso's height over the ground is the z of the torso
+            // seen from that foot
+            let planted = match out.support {
+                Some(Foot::Right) => out.right_foot_in_torso,
+                _ => out.left_foot_in_torso,
+            };
+            (planted.inverse().translation.z, e.step_speed())
+        };
+        let (side, _) = height(WalkCommand {
+            left: 0.2,
+            ..Default::default()
+        });
+        assert!((side - p.torso_height).abs() < 1e-9, "sideways: {side}");
+        let (fast, speed) = height(WalkCommand {
+            forward: 0.4,
+            ..Default::default()
+        });
+        assert!(speed > 0.35, "{speed}");
+        assert!(
+            (fast - (p.torso_height + 0.05 * speed)).abs() < 1e-9,
+            "{fast} at {speed} m/s"
+        );
     }
 
     #[test]

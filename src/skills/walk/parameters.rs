@@ -90,6 +90,19 @@ pub struct WalkParameters {
     /// Hip roll correction per rad of roll tilt. Absent: 0.
     #[serde(default)]
     pub tilt_hip_roll_gain: f64,
+    /// The leg joints' targets move at most this fraction of each joint's
+    /// top speed for the robot type (6.14 rad/s; type 2's ankle 8.81 pitch,
+    /// 3.47 roll; protocol.md §3), all joints of a leg slowed together so
+    /// that the foot keeps to its planned path, only later: the server clips
+    /// every joint on its own, which bends the foot off the path (a lagging
+    /// ankle tips the sole into the ground). Absent or 0: no limit.
+    #[serde(default)]
+    pub leg_speed_fraction: f64,
+    /// Torso raised by this much per m/s of forward step speed, m (straighter
+    /// legs move the foot farther per radian of hip; the stance, at speed 0,
+    /// is unchanged). Absent: 0.
+    #[serde(default)]
+    pub torso_height_per_mps: f64,
     /// Preview horizon, seconds.
     pub preview_horizon: f64,
     /// Preview controller's jerk weight relative to the ZMP error weight.
@@ -169,6 +182,18 @@ impl WalkParameters {
             return Err(format!(
                 "tilt_time_constant = {}: must be in [0, 5] s",
                 self.tilt_time_constant
+            ));
+        }
+        if !(0.0..=2.0).contains(&self.leg_speed_fraction) {
+            return Err(format!(
+                "leg_speed_fraction = {}: must be in [0, 2]",
+                self.leg_speed_fraction
+            ));
+        }
+        if !(-0.1..=0.1).contains(&self.torso_height_per_mps) {
+            return Err(format!(
+                "torso_height_per_mps = {}: must be in [-0.1, 0.1] m per m/s",
+                self.torso_height_per_mps
             ));
         }
         if self.step_duration < 0.06 {

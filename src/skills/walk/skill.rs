@@ -9,9 +9,50 @@ use super::engine::{WalkEngine, WalkOutput, WalkRequest};
 use super::parameters::WalkParameters;
 use crate::protocol::{JointId, Joints, RobotType};
 use crate::skills::joint_control::CYCLE;
-use crate::skills::leg_geometry::LegGeometry;
+use crate::skills::leg_geometry::{LegGeometry, Side};
 use crate::skills::leg_kinematics::{solve_legs, FootPose, YawPriority};
 use crate::skills::stand::StandPose;
+use crate::world::robot_model::RobotModel;
+
+/// The joints of each leg, hip to ankle (the walk leaves the toes alone).
+fn legs() -> [[JointId; 6]; 2] {
+    [Side::Left.leg_joints(), Side::Right.leg_joints()]
+}
+
+/// Moves each leg's targets from `last` toward `next` by at most `limit(j)`
+/// radians on every joint `j`, the whole leg by one common fraction of its
+/// step, so the leg's joints keep their ratio (and the foot its path in
+/// joint space) while slowed. Returns the smallest fraction taken (1: no
+/// joint was over its limit). Joints without a target in both are left
+/// alone.
+pub(crate) fn limit_leg_speeds(
+    last: &Joints<Option<f64>>,
+    next: &mut Joints<Option<f64>>,
+    limit: impl Fn(JointId) -> f64,
+) -> f64 {
+    let mut smallest = 1.0f64;
+    for leg in legs() {
+        let mut fraction = 1.0f64;
+        for j in leg {
+            if let (Some(a), Some(b)) = (last[j], next[j]) {
+                let d = (b - a).abs();
+                let m = limit(j).max(0.0);
+                if d > m && d.is_finite() {
+                    fraction = fraction.min(m / d);
+                }
+            }
+        }
+        if fraction < 1.0 {
+            for j in leg {
+                if let (Some(a), Some(b)) = (last[j], next[j]) {
+                    next[j] = Some(a + fraction * (b - a));
+                }
+            }
+        }
+        smallest = smallest.min(fraction);
+    }
+    smallest
+}
 
 /// The walk's joint targets for one cycle.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +70,8 @@ pub struct WalkSkill {
     geometry: LegGeometry,
     arms: Joints<Option<f64>>,
     last_legs: Option<Joints<Option<f64>>>,
+    /// Each joint's top speed for the robot type, rad/s.
+    max_speed: Joints<f64>,
     /// The torso's high-passed tilt from the gyro (roll, pitch), rad.
     tilt: Vector2<f64>,
 }
@@ -70,11 +113,13 @@ impl WalkSkill {
                 None
             }
         });
+        let model = RobotModel::new(robot_type);
         WalkSkill {
             engine: WalkEngine::new(params, CYCLE),
             geometry: LegGeometry::for_type(robot_type),
             arms,
             last_legs: None,
+            max_speed: Joints::from_fn(|j| model.max_joint_speed(j)),
             tilt: Vector2::zeros(),
         }
     }
@@ -124,6 +169,12 @@ impl WalkSkill {
                 legs[j] = legs[j].map(|a| a - roll);
             }
         }
+        if p.leg_speed_fraction > 0.0 {
+            if let Some(last) = &self.last_legs {
+                let per_cycle = p.leg_speed_fraction * CYCLE;
+                limit_leg_speeds(last, &mut legs, |j| per_cycle * self.max_speed[j]);
+            }
+        }
         self.last_legs = Some(legs);
         let mut targets = Joints::from_fn(|j| legs[j].or(self.arms[j]));
         targets[JointId::LeftShoulderPitch] =
@@ -141,7 +192,6 @@ impl WalkSkill {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::skills::leg_geometry::Side;
     use crate::skills::leg_kinematics::foot_pose;
     use crate::skills::leg_kinematics::LegAngles;
     use crate::skills::walk::footsteps::WalkCommand;
@@ -219,6 +269,70 @@ mod tests {
         p.tilt_time_constant = 0.0;
         let (tipping, _) = run(&p, Vector3::new(0.0, 0.5, 0.0));
         assert_eq!(still, tipping);
+    }
+
+    #[test]
+    fn a_leg_over_its_speed_limit_is_slowed_as_a_whole() {
+        let mut last: Joints<Option<f64>> = Joints::default();
+        let mut next: Joints<Option<f64>> = Joints::default();
+        for leg in legs() {
+            for j in leg {
+                last[j] = Some(0.0);
+                next[j] = Some(0.01);
+            }
+        }
+        // the left knee asks for 0.2 rad against a limit of 0.1: the whole
+        // left leg takes half its step, the right leg all of it
+        next[JointId::LeftKneePitch] = Some(-0.2);
+        next[JointId::LeftAnklePitch] = Some(0.08);
+        let f = limit_leg_speeds(&last, &mut next, |_| 0.1);
+        assert!((f - 0.5).abs() < 1e-12, "{f}");
+        assert!((next[JointId::LeftKneePitch].unwrap() + 0.1).abs() < 1e-12);
+        assert!((next[JointId::LeftAnklePitch].unwrap() - 0.04).abs() < 1e-12);
+        assert!((next[JointId::LeftHipPitch].unwrap() - 0.005).abs() < 1e-12);
+        assert_eq!(next[JointId::RightKneePitch], Some(0.01));
+        // the arms are not the walk's to limit, a joint without a target
+        // stays without one
+        assert_eq!(next[JointId::LeftShoulderPitch], None);
+        // within the limits nothing changes
+        let before = next;
+        let f = limit_leg_speeds(&before, &mut next, |_| 0.1);
+        assert_eq!((f, &next), (1.0, &before));
+    }
+
+    /// Largest leg joint target change per cycle over its type's top
+    /// speed, walking forward at 0.8 m/s (after the start).
+    fn worst_speed_ratio(t: RobotType, fraction: f64) -> f64 {
+        let mut p = WalkParameterSet::builtin().for_type(t).clone();
+        p.leg_speed_fraction = fraction;
+        let mut skill = WalkSkill::new(p, t, &StandPose::builtin());
+        let cmd = WalkCommand {
+            forward: 0.8,
+            ..Default::default()
+        };
+        let mut last: Option<Joints<Option<f64>>> = None;
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let out = skill.step(WalkRequest::Walk(cmd), Some(Vector3::new(0.3, -0.2, 0.0)));
+            if let Some(l) = &last {
+                for j in legs().iter().flatten() {
+                    let d = (out.targets[*j].unwrap() - l[*j].unwrap()).abs() / CYCLE;
+                    worst = worst.max(d / skill.max_speed[*j]);
+                }
+            }
+            last = Some(out.targets);
+        }
+        worst
+    }
+
+    #[test]
+    fn the_leg_speed_limit_keeps_every_leg_joint_within_its_top_speed() {
+        for t in RobotType::ALL {
+            // the built-in fast walk asks for more than the motors give
+            assert!(worst_speed_ratio(t, 0.0) > 1.2, "type {}", t.id());
+            let limited = worst_speed_ratio(t, 0.9);
+            assert!(limited <= 0.9 + 1e-9, "type {}: {limited}", t.id());
+        }
     }
 
     #[test]
