@@ -6,12 +6,15 @@
 //!     cargo run --release --example walk_joint_speed -- params/walk.toml 0 0.8 0 0
 //!
 //! Arguments: walk file, robot type, forward m/s, left m/s, turn rad/s.
-//! `DUMP=1` prints the leg targets of cycles 300-329.
+//! `DUMP=1` prints the leg targets of cycles 300-329. The last line,
+//! `worst ratio R`, is the largest leg joint speed over that joint's top
+//! speed for the type (tools/walk_cma.py's `--joint-speed-weight` reads it).
 use std::process::ExitCode;
 
 use nao3d::protocol::{JointId, Joints, RobotType};
 use nao3d::skills::stand::StandPose;
 use nao3d::skills::walk::{WalkCommand, WalkParameterSet, WalkRequest, WalkSkill};
+use nao3d::world::robot_model::RobotModel;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
@@ -45,6 +48,8 @@ fn main() -> ExitCode {
     let mut last: Option<Joints<Option<f64>>> = None;
     let mut peak = std::collections::BTreeMap::new();
     let mut clamped = 0;
+    let model = RobotModel::new(t);
+    let mut worst = 0.0f64;
     for k in 0..400 {
         let out = skill.step(WalkRequest::Walk(cmd), None);
         clamped += usize::from(out.clamped && k > 200);
@@ -64,8 +69,13 @@ fn main() -> ExitCode {
         if let Some(l) = last.filter(|_| k > 200) {
             for j in JointId::ALL {
                 if let (Some(a), Some(b)) = (l[j], out.targets[j]) {
+                    let speed = ((b - a) / 0.02).abs();
                     let e = peak.entry(format!("{j:?}")).or_insert(0.0f64);
-                    *e = e.max(((b - a) / 0.02).abs());
+                    *e = e.max(speed);
+                    let name = j.effector_name();
+                    if name.starts_with("lle") || name.starts_with("rle") {
+                        worst = worst.max(speed / model.max_joint_speed(j));
+                    }
                 }
             }
         }
@@ -77,5 +87,6 @@ fn main() -> ExitCode {
             println!("{j:>20} {v:6.2} rad/s");
         }
     }
+    println!("worst ratio {worst:.3}");
     ExitCode::SUCCESS
 }

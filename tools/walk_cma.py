@@ -17,6 +17,12 @@ per unit of CMA's step.
       --field step_duration:0.02 --field max_forward:0.1 \\
       --case forward:0:10 --case sideways:0:5 --seconds 12 --generations 30
 
+With --joint-speed-weight W a sample also loses W times how far its planned
+leg joints go past the motors' top speeds (examples/walk_joint_speed's
+`worst ratio` at --joint-speed-probe TYPE:FORWARD, less 1, when above 1), so
+that the search prefers plans the robot can follow (build the example first:
+cargo build --release --example walk_joint_speed).
+
 Writes, in --out: gen<G>-<k>.toml for every sample, log.jsonl (one line a
 sample) and best.toml (the best so far). Only calls nao3d commands.
 """
@@ -92,14 +98,27 @@ def evaluate(args, path, case):
     return sum(fits) / len(fits), sum(r[0] > 0.5 for r in rows)
 
 
+def joint_speed_excess(args, path):
+    """How far the plan's leg joints go past their top speeds (worst ratio
+    less 1, at least 0), from examples/walk_joint_speed."""
+    robot_type, forward = args.joint_speed_probe.split(':')
+    out = subprocess.run([args.joint_speed_example, path, robot_type, forward, '0', '0'], stdout=subprocess.PIPE,
+                         stderr=subprocess.DEVNULL, text=True)
+    m = re.search(r'^worst ratio (\S+)', out.stdout, re.M)
+    return max(0.0, float(m.group(1)) - 1.0) if m else 10.0
+
+
 def score(args, path):
     """The smallest case fitness, or with --cap the mean of the case
-    fitnesses capped there (a case past its target no longer pays)."""
+    fitnesses capped there (a case past its target no longer pays); less
+    the joint-speed penalty."""
     results = [evaluate(args, path, c) for c in args.case]
     if args.cap is None:
         fit = min(f for f, _ in results)
     else:
         fit = sum(min(f, args.cap) for f, _ in results) / len(results)
+    if args.joint_speed_weight > 0.0:
+        fit -= args.joint_speed_weight * joint_speed_excess(args, path)
     return fit, sum(n for _, n in results), results
 
 
@@ -122,6 +141,11 @@ def main():
     ap.add_argument('--data', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
     ap.add_argument('--nao3d', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'target',
                                                     'release', 'nao3d'))
+    ap.add_argument('--joint-speed-weight', type=float, default=0.0,
+                    help='fitness lost per unit of planned leg joint speed over the top speed')
+    ap.add_argument('--joint-speed-probe', default='0:0.8', help='TYPE:FORWARD the joint speeds are planned at')
+    ap.add_argument('--joint-speed-example', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..',
+                                                                  'target', 'release', 'examples', 'walk_joint_speed'))
     ap.add_argument('--trial-arg', action='append', default=[], help='extra argument for nao3d bench walk')
     args = ap.parse_args()
     args.case = args.case or ['forward:0:10']

@@ -80,6 +80,8 @@ struct ActiveStep {
     k: usize,
     /// The swing foot's pose when it lifted off.
     liftoff: Isometry2<f64>,
+    /// The landing as planned, before any capture-step offset.
+    planned: Isometry2<f64>,
 }
 
 /// The engine's mode. Transitions consume the old mode.
@@ -143,6 +145,9 @@ pub struct WalkEngine {
     last_forward: f64,
     /// The foot to swing next once the step under way (if any) is done.
     pending_swing: Option<Foot>,
+    /// Capture-step offset of the landing under way, m, in the support
+    /// foot's frame ([`WalkEngine::set_step_adjust`]).
+    step_adjust: Vector2<f64>,
 }
 
 /// Smooth 0..1 profile with zero speed at both ends.
@@ -220,6 +225,7 @@ impl WalkEngine {
             last_torso: Isometry2::identity(),
             last_forward: 0.0,
             pending_swing: None,
+            step_adjust: Vector2::zeros(),
             params,
         }
     }
@@ -512,8 +518,59 @@ impl WalkEngine {
         }
     }
 
+    /// Moves the landing of the step under way by `offset` (m, x forward
+    /// and y left in the support foot's frame) from where it was planned,
+    /// at most `max_step_adjust` long, never nearer the support foot
+    /// sideways than 0.9 of the foot separation; from the next cycle on,
+    /// while the foot is still in the air. The steps after it are planned
+    /// from the moved landing. Capture stepping: a torso falling forward
+    /// or sideways is caught by putting the foot where it falls to.
+    pub fn set_step_adjust(&mut self, offset: Vector2<f64>) {
+        let limit = self.params.max_step_adjust.max(0.0);
+        let finite = offset.iter().all(|v| v.is_finite());
+        self.step_adjust = if !finite || limit == 0.0 {
+            Vector2::zeros()
+        } else if offset.norm() > limit {
+            offset * (limit / offset.norm())
+        } else {
+            offset
+        };
+    }
+
+    /// Applies the capture-step offset to the swing under way.
+    fn adjust_landing(&mut self) {
+        let Some(mut a) = self.current else {
+            return;
+        };
+
+        let Some(f) = a.step.swing() else {
+            return;
+        };
+        if a.k + 1 >= self.single_support_cycles() {
+            return;
+        }
+        if self.step_adjust == Vector2::zeros() {
+            a.step.target = a.planned;
+        } else {
+            let support = self.foot(f.other());
+            let rel = support.inverse() * a.planned;
+            let mut at = rel.translation.vector + self.step_adjust;
+            let min_lateral = 0.9 * self.params.foot_separation;
+            if at.y * f.sign() < min_lateral {
+                at.y = f.sign() * min_lateral;
+            }
+            // rebuilt from the angle: composing unit complexes again and
+            // again lets their norm drift
+            let moved = support * Isometry2::new(at, rel.rotation.angle());
+            a.step.target = Isometry2::new(moved.translation.vector, moved.rotation.angle());
+        }
+        a.step.zmp_to = self.zmp_on(f, &a.step.target);
+        self.current = Some(a);
+    }
+
     /// One cycle.
     pub fn step(&mut self, request: WalkRequest) -> WalkOutput {
+        self.adjust_landing();
         let steps_left = self.current.is_some() || !self.plan.is_empty();
         let mode = self.mode;
         self.mode = mode.next(request, steps_left);
@@ -531,6 +588,7 @@ impl WalkEngine {
                     step: next,
                     k: 0,
                     liftoff,
+                    planned: next.target,
                 });
             }
         }
@@ -1034,6 +1092,69 @@ mod tests {
             "forward: {fast} deg"
         );
         assert!(jump < 1.0, "the lean changes smoothly: {jump} deg a cycle");
+    }
+
+    /// Walks forward 100 cycles, then until the next swing (of the foot
+    /// returned) lands with `offset` asked for every cycle; the landed
+    /// foot in the support foot's frame.
+    fn landing_with_adjust(p: &WalkParameters, offset: Vector2<f64>) -> (Foot, Isometry2<f64>) {
+        let mut e = WalkEngine::new(p.clone(), DT);
+        let cmd = WalkCommand {
+            forward: 0.3,
+            ..Default::default()
+        };
+        for _ in 0..100 {
+            e.step(WalkRequest::Walk(cmd));
+        }
+        // wait for a lift-off
+        while e.swing_pose().is_some() {
+            e.step(WalkRequest::Walk(cmd));
+        }
+        while e.swing_pose().is_none() {
+            e.step(WalkRequest::Walk(cmd));
+        }
+        let (foot, _) = e.swing_pose().unwrap();
+        while e.swing_pose().is_some() {
+            e.set_step_adjust(offset);
+            e.step(WalkRequest::Walk(cmd));
+        }
+        let (l, r) = e.feet();
+        match foot {
+            Foot::Left => (foot, r.inverse() * l),
+            Foot::Right => (foot, l.inverse() * r),
+        }
+    }
+
+    #[test]
+    fn a_capture_step_moves_the_landing_within_its_limit() {
+        let mut p = test_parameters();
+        p.max_step_adjust = 0.04;
+        let (foot, plain) = landing_with_adjust(&p, Vector2::zeros());
+        let (_, ahead) = landing_with_adjust(&p, Vector2::new(0.03, 0.0));
+        let moved = ahead.translation.vector - plain.translation.vector;
+        assert!((moved - Vector2::new(0.03, 0.0)).norm() < 1e-9, "{moved:?}");
+        // too long: cut to the limit
+        let (_, far) = landing_with_adjust(&p, Vector2::new(0.3, 0.0));
+        let moved = far.translation.vector - plain.translation.vector;
+        assert!((moved.x - 0.04).abs() < 1e-9, "{moved:?}");
+        // sideways toward the support foot: never nearer than 0.9 of the
+        // separation
+        let (_, inward) = landing_with_adjust(&p, Vector2::new(0.0, -foot.sign() * 0.04));
+        assert!(
+            inward.translation.y * foot.sign() >= 0.9 * p.foot_separation - 1e-9,
+            "{inward:?}"
+        );
+        // outward: the full offset
+        let (_, outward) = landing_with_adjust(&p, Vector2::new(0.0, foot.sign() * 0.02));
+        let moved = outward.translation.vector - plain.translation.vector;
+        assert!((moved.y - foot.sign() * 0.02).abs() < 1e-9, "{moved:?}");
+        // off (no limit): nothing moves, and bad offsets are ignored
+        p.max_step_adjust = 0.0;
+        let (_, off) = landing_with_adjust(&p, Vector2::new(0.03, 0.0));
+        assert_eq!(off, plain);
+        p.max_step_adjust = 0.04;
+        let (_, bad) = landing_with_adjust(&p, Vector2::new(f64::NAN, 0.0));
+        assert_eq!(bad, plain);
     }
 
     #[test]

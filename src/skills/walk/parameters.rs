@@ -103,6 +103,20 @@ pub struct WalkParameters {
     /// is unchanged). Absent: 0.
     #[serde(default)]
     pub torso_height_per_mps: f64,
+    /// Capture-step gains, m per rad: the swinging foot lands this much
+    /// farther forward per rad of the torso's forward "capture tilt" (its
+    /// high-passed pitch tilt plus the pitch rate times the pendulum's time
+    /// constant sqrt(com_height / g): the tilt a point-foot pendulum reaches
+    /// at rest, the capture point of Pratt et al. 2006 in angles) and this
+    /// much farther toward the side it rolls to. Absent: 0 (no step
+    /// adjustment; the tilt needs `tilt_time_constant` > 0).
+    #[serde(default)]
+    pub step_adjust_pitch_gain: f64,
+    #[serde(default)]
+    pub step_adjust_roll_gain: f64,
+    /// Largest capture-step offset of a landing, m.
+    #[serde(default)]
+    pub max_step_adjust: f64,
     /// Preview horizon, seconds.
     pub preview_horizon: f64,
     /// Preview controller's jerk weight relative to the ZMP error weight.
@@ -196,6 +210,12 @@ impl WalkParameters {
                 self.torso_height_per_mps
             ));
         }
+        if !(0.0..=0.1).contains(&self.max_step_adjust) {
+            return Err(format!(
+                "max_step_adjust = {}: must be in [0, 0.1] m",
+                self.max_step_adjust
+            ));
+        }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
         }
@@ -220,6 +240,8 @@ impl WalkParameters {
             self.tilt_ankle_pitch_gain,
             self.tilt_hip_pitch_gain,
             self.tilt_hip_roll_gain,
+            self.step_adjust_pitch_gain,
+            self.step_adjust_roll_gain,
         ];
         if all.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());

@@ -93,6 +93,25 @@ pub(crate) fn leaky_tilt(
     tilt * decay + rate * tau * (1.0 - decay)
 }
 
+/// The capture-step offset of the landing (m, x forward, y left) from the
+/// torso's high-passed tilt and its rates (roll, pitch; rad, rad/s): the
+/// "capture tilt" `tilt + rate * sqrt(com_height / g)` (the pendulum's
+/// capture point, Pratt et al. 2006, as an angle) times the gains, forward
+/// for a forward (positive pitch) tip, right for a roll to the right
+/// (positive roll lifts the left side).
+pub(crate) fn capture_step(
+    p: &WalkParameters,
+    tilt: Vector2<f64>,
+    rate: Vector2<f64>,
+) -> Vector2<f64> {
+    let time_constant = (p.com_height / super::preview::GRAVITY).sqrt();
+    let capture = tilt + rate * time_constant;
+    Vector2::new(
+        p.step_adjust_pitch_gain * capture.y,
+        -p.step_adjust_roll_gain * capture.x,
+    )
+}
+
 /// The foot frame of the IK (below the ankle) from a sole-centre pose.
 pub(crate) fn foot_frame(sole_centre: &Isometry3<f64>, geometry: &LegGeometry) -> FootPose {
     let origin = sole_centre * Translation3::new(-geometry.sole_centre_x, 0.0, 0.0);
@@ -131,6 +150,19 @@ impl WalkSkill {
     /// One cycle: `gyro` is the torso's angular velocity (torso frame,
     /// rad/s), when known.
     pub fn step(&mut self, request: WalkRequest, gyro: Option<Vector3<f64>>) -> WalkTargets {
+        let p = self.engine.parameters();
+        if let Some(g) = gyro {
+            self.tilt = leaky_tilt(
+                self.tilt,
+                Vector2::new(g.x, g.y),
+                CYCLE,
+                p.tilt_time_constant,
+            );
+        }
+        let adjust = gyro.map_or(Vector2::zeros(), |g| {
+            capture_step(p, self.tilt, Vector2::new(g.x, g.y))
+        });
+        self.engine.set_step_adjust(adjust);
         let output = self.engine.step(request);
         let p = self.engine.parameters();
         let left = foot_frame(&output.left_foot_in_torso, &self.geometry);
@@ -150,12 +182,6 @@ impl WalkSkill {
         // and, with a tilt time constant, against the tilt the rates add
         // up to (proportional on top of the derivative feedback)
         if let Some(g) = gyro {
-            self.tilt = leaky_tilt(
-                self.tilt,
-                Vector2::new(g.x, g.y),
-                CYCLE,
-                p.tilt_time_constant,
-            );
             let ankle = p.gyro_ankle_pitch_gain * g.y + p.tilt_ankle_pitch_gain * self.tilt.y;
             let hip_pitch = p.tilt_hip_pitch_gain * self.tilt.y;
             let roll = p.gyro_hip_roll_gain * g.x + p.tilt_hip_roll_gain * self.tilt.x;
@@ -269,6 +295,28 @@ mod tests {
         p.tilt_time_constant = 0.0;
         let (tipping, _) = run(&p, Vector3::new(0.0, 0.5, 0.0));
         assert_eq!(still, tipping);
+    }
+
+    #[test]
+    fn the_capture_step_goes_where_the_torso_falls() {
+        let mut p = WalkParameterSet::builtin()
+            .for_type(RobotType::new(0).unwrap())
+            .clone();
+        p.step_adjust_pitch_gain = 0.2;
+        p.step_adjust_roll_gain = 0.1;
+        let tc = (p.com_height / crate::skills::walk::preview::GRAVITY).sqrt();
+        // tipped forward 0.1 rad and still tipping at 0.5 rad/s
+        let s = capture_step(&p, Vector2::new(0.0, 0.1), Vector2::new(0.0, 0.5));
+        assert!((s.x - 0.2 * (0.1 + 0.5 * tc)).abs() < 1e-12, "{s:?}");
+        assert_eq!(s.y, 0.0);
+        // rolling right (left side up): step to the right
+        let s = capture_step(&p, Vector2::new(0.1, 0.0), Vector2::zeros());
+        assert!((s.y + 0.01).abs() < 1e-12 && s.x == 0.0, "{s:?}");
+        // off
+        p.step_adjust_pitch_gain = 0.0;
+        p.step_adjust_roll_gain = 0.0;
+        let s = capture_step(&p, Vector2::new(0.1, 0.1), Vector2::new(1.0, 1.0));
+        assert_eq!(s, Vector2::zeros());
     }
 
     #[test]
