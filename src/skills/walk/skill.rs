@@ -387,7 +387,11 @@ mod tests {
     fn ik_targets_reproduce_the_planned_feet_for_every_type() {
         let set = WalkParameterSet::builtin();
         for t in RobotType::ALL {
-            let mut skill = WalkSkill::new(set.for_type(t).clone(), t, &StandPose::builtin());
+            // the plan itself: without the speed limit, which lets the
+            // targets lag it (tested on its own above)
+            let mut p = set.for_type(t).clone();
+            p.leg_speed_fraction = 0.0;
+            let mut skill = WalkSkill::new(p, t, &StandPose::builtin());
             let cmd = WalkCommand {
                 forward: 0.3,
                 left: 0.05,
