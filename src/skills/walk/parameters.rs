@@ -90,6 +90,33 @@ pub struct WalkParameters {
     /// Hip roll correction per rad of roll tilt. Absent: 0.
     #[serde(default)]
     pub tilt_hip_roll_gain: f64,
+    /// The leg joints' targets move at most this fraction of each joint's
+    /// top speed for the robot type (6.14 rad/s; type 2's ankle 8.81 pitch,
+    /// 3.47 roll; protocol.md §3), all joints of a leg slowed together so
+    /// that the foot keeps to its planned path, only later: the server clips
+    /// every joint on its own, which bends the foot off the path (a lagging
+    /// ankle tips the sole into the ground). Absent or 0: no limit.
+    #[serde(default)]
+    pub leg_speed_fraction: f64,
+    /// Torso raised by this much per m/s of forward step speed, m (straighter
+    /// legs move the foot farther per radian of hip; the stance, at speed 0,
+    /// is unchanged). Absent: 0.
+    #[serde(default)]
+    pub torso_height_per_mps: f64,
+    /// Capture-step gains, m per rad: the swinging foot lands this much
+    /// farther forward per rad of the torso's forward "capture tilt" (its
+    /// high-passed pitch tilt plus the pitch rate times the pendulum's time
+    /// constant sqrt(com_height / g): the tilt a point-foot pendulum reaches
+    /// at rest, the capture point of Pratt et al. 2006 in angles) and this
+    /// much farther toward the side it rolls to. Absent: 0 (no step
+    /// adjustment; the tilt needs `tilt_time_constant` > 0).
+    #[serde(default)]
+    pub step_adjust_pitch_gain: f64,
+    #[serde(default)]
+    pub step_adjust_roll_gain: f64,
+    /// Largest capture-step offset of a landing, m.
+    #[serde(default)]
+    pub max_step_adjust: f64,
     /// Preview horizon, seconds.
     pub preview_horizon: f64,
     /// Preview controller's jerk weight relative to the ZMP error weight.
@@ -171,6 +198,24 @@ impl WalkParameters {
                 self.tilt_time_constant
             ));
         }
+        if !(0.0..=2.0).contains(&self.leg_speed_fraction) {
+            return Err(format!(
+                "leg_speed_fraction = {}: must be in [0, 2]",
+                self.leg_speed_fraction
+            ));
+        }
+        if !(-0.1..=0.1).contains(&self.torso_height_per_mps) {
+            return Err(format!(
+                "torso_height_per_mps = {}: must be in [-0.1, 0.1] m per m/s",
+                self.torso_height_per_mps
+            ));
+        }
+        if !(0.0..=0.1).contains(&self.max_step_adjust) {
+            return Err(format!(
+                "max_step_adjust = {}: must be in [0, 0.1] m",
+                self.max_step_adjust
+            ));
+        }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
         }
@@ -195,6 +240,8 @@ impl WalkParameters {
             self.tilt_ankle_pitch_gain,
             self.tilt_hip_pitch_gain,
             self.tilt_hip_roll_gain,
+            self.step_adjust_pitch_gain,
+            self.step_adjust_roll_gain,
         ];
         if all.iter().any(|v| !v.is_finite()) {
             return Err("every parameter must be a finite number".to_owned());

@@ -9,9 +9,50 @@ use super::engine::{WalkEngine, WalkOutput, WalkRequest};
 use super::parameters::WalkParameters;
 use crate::protocol::{JointId, Joints, RobotType};
 use crate::skills::joint_control::CYCLE;
-use crate::skills::leg_geometry::LegGeometry;
+use crate::skills::leg_geometry::{LegGeometry, Side};
 use crate::skills::leg_kinematics::{solve_legs, FootPose, YawPriority};
 use crate::skills::stand::StandPose;
+use crate::world::robot_model::RobotModel;
+
+/// The joints of each leg, hip to ankle (the walk leaves the toes alone).
+fn legs() -> [[JointId; 6]; 2] {
+    [Side::Left.leg_joints(), Side::Right.leg_joints()]
+}
+
+/// Moves each leg's targets from `last` toward `next` by at most `limit(j)`
+/// radians on every joint `j`, the whole leg by one common fraction of its
+/// step, so the leg's joints keep their ratio (and the foot its path in
+/// joint space) while slowed. Returns the smallest fraction taken (1: no
+/// joint was over its limit). Joints without a target in both are left
+/// alone.
+pub(crate) fn limit_leg_speeds(
+    last: &Joints<Option<f64>>,
+    next: &mut Joints<Option<f64>>,
+    limit: impl Fn(JointId) -> f64,
+) -> f64 {
+    let mut smallest = 1.0f64;
+    for leg in legs() {
+        let mut fraction = 1.0f64;
+        for j in leg {
+            if let (Some(a), Some(b)) = (last[j], next[j]) {
+                let d = (b - a).abs();
+                let m = limit(j).max(0.0);
+                if d > m && d.is_finite() {
+                    fraction = fraction.min(m / d);
+                }
+            }
+        }
+        if fraction < 1.0 {
+            for j in leg {
+                if let (Some(a), Some(b)) = (last[j], next[j]) {
+                    next[j] = Some(a + fraction * (b - a));
+                }
+            }
+        }
+        smallest = smallest.min(fraction);
+    }
+    smallest
+}
 
 /// The walk's joint targets for one cycle.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +70,8 @@ pub struct WalkSkill {
     geometry: LegGeometry,
     arms: Joints<Option<f64>>,
     last_legs: Option<Joints<Option<f64>>>,
+    /// Each joint's top speed for the robot type, rad/s.
+    max_speed: Joints<f64>,
     /// The torso's high-passed tilt from the gyro (roll, pitch), rad.
     tilt: Vector2<f64>,
 }
@@ -48,6 +91,25 @@ pub(crate) fn leaky_tilt(
     }
     let decay = (-dt / tau).exp();
     tilt * decay + rate * tau * (1.0 - decay)
+}
+
+/// The capture-step offset of the landing (m, x forward, y left) from the
+/// torso's high-passed tilt and its rates (roll, pitch; rad, rad/s): the
+/// "capture tilt" `tilt + rate * sqrt(com_height / g)` (the pendulum's
+/// capture point, Pratt et al. 2006, as an angle) times the gains, forward
+/// for a forward (positive pitch) tip, right for a roll to the right
+/// (positive roll lifts the left side).
+pub(crate) fn capture_step(
+    p: &WalkParameters,
+    tilt: Vector2<f64>,
+    rate: Vector2<f64>,
+) -> Vector2<f64> {
+    let time_constant = (p.com_height / super::preview::GRAVITY).sqrt();
+    let capture = tilt + rate * time_constant;
+    Vector2::new(
+        p.step_adjust_pitch_gain * capture.y,
+        -p.step_adjust_roll_gain * capture.x,
+    )
 }
 
 /// The foot frame of the IK (below the ankle) from a sole-centre pose.
@@ -70,11 +132,13 @@ impl WalkSkill {
                 None
             }
         });
+        let model = RobotModel::new(robot_type);
         WalkSkill {
             engine: WalkEngine::new(params, CYCLE),
             geometry: LegGeometry::for_type(robot_type),
             arms,
             last_legs: None,
+            max_speed: Joints::from_fn(|j| model.max_joint_speed(j)),
             tilt: Vector2::zeros(),
         }
     }
@@ -86,6 +150,19 @@ impl WalkSkill {
     /// One cycle: `gyro` is the torso's angular velocity (torso frame,
     /// rad/s), when known.
     pub fn step(&mut self, request: WalkRequest, gyro: Option<Vector3<f64>>) -> WalkTargets {
+        let p = self.engine.parameters();
+        if let Some(g) = gyro {
+            self.tilt = leaky_tilt(
+                self.tilt,
+                Vector2::new(g.x, g.y),
+                CYCLE,
+                p.tilt_time_constant,
+            );
+        }
+        let adjust = gyro.map_or(Vector2::zeros(), |g| {
+            capture_step(p, self.tilt, Vector2::new(g.x, g.y))
+        });
+        self.engine.set_step_adjust(adjust);
         let output = self.engine.step(request);
         let p = self.engine.parameters();
         let left = foot_frame(&output.left_foot_in_torso, &self.geometry);
@@ -105,12 +182,6 @@ impl WalkSkill {
         // and, with a tilt time constant, against the tilt the rates add
         // up to (proportional on top of the derivative feedback)
         if let Some(g) = gyro {
-            self.tilt = leaky_tilt(
-                self.tilt,
-                Vector2::new(g.x, g.y),
-                CYCLE,
-                p.tilt_time_constant,
-            );
             let ankle = p.gyro_ankle_pitch_gain * g.y + p.tilt_ankle_pitch_gain * self.tilt.y;
             let hip_pitch = p.tilt_hip_pitch_gain * self.tilt.y;
             let roll = p.gyro_hip_roll_gain * g.x + p.tilt_hip_roll_gain * self.tilt.x;
@@ -122,6 +193,12 @@ impl WalkSkill {
             }
             for j in [JointId::LeftHipRoll, JointId::RightHipRoll] {
                 legs[j] = legs[j].map(|a| a - roll);
+            }
+        }
+        if p.leg_speed_fraction > 0.0 {
+            if let Some(last) = &self.last_legs {
+                let per_cycle = p.leg_speed_fraction * CYCLE;
+                limit_leg_speeds(last, &mut legs, |j| per_cycle * self.max_speed[j]);
             }
         }
         self.last_legs = Some(legs);
@@ -141,7 +218,6 @@ impl WalkSkill {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::skills::leg_geometry::Side;
     use crate::skills::leg_kinematics::foot_pose;
     use crate::skills::leg_kinematics::LegAngles;
     use crate::skills::walk::footsteps::WalkCommand;
@@ -222,10 +298,100 @@ mod tests {
     }
 
     #[test]
+    fn the_capture_step_goes_where_the_torso_falls() {
+        let mut p = WalkParameterSet::builtin()
+            .for_type(RobotType::new(0).unwrap())
+            .clone();
+        p.step_adjust_pitch_gain = 0.2;
+        p.step_adjust_roll_gain = 0.1;
+        let tc = (p.com_height / crate::skills::walk::preview::GRAVITY).sqrt();
+        // tipped forward 0.1 rad and still tipping at 0.5 rad/s
+        let s = capture_step(&p, Vector2::new(0.0, 0.1), Vector2::new(0.0, 0.5));
+        assert!((s.x - 0.2 * (0.1 + 0.5 * tc)).abs() < 1e-12, "{s:?}");
+        assert_eq!(s.y, 0.0);
+        // rolling right (left side up): step to the right
+        let s = capture_step(&p, Vector2::new(0.1, 0.0), Vector2::zeros());
+        assert!((s.y + 0.01).abs() < 1e-12 && s.x == 0.0, "{s:?}");
+        // off
+        p.step_adjust_pitch_gain = 0.0;
+        p.step_adjust_roll_gain = 0.0;
+        let s = capture_step(&p, Vector2::new(0.1, 0.1), Vector2::new(1.0, 1.0));
+        assert_eq!(s, Vector2::zeros());
+    }
+
+    #[test]
+    fn a_leg_over_its_speed_limit_is_slowed_as_a_whole() {
+        let mut last: Joints<Option<f64>> = Joints::default();
+        let mut next: Joints<Option<f64>> = Joints::default();
+        for leg in legs() {
+            for j in leg {
+                last[j] = Some(0.0);
+                next[j] = Some(0.01);
+            }
+        }
+        // the left knee asks for 0.2 rad against a limit of 0.1: the whole
+        // left leg takes half its step, the right leg all of it
+        next[JointId::LeftKneePitch] = Some(-0.2);
+        next[JointId::LeftAnklePitch] = Some(0.08);
+        let f = limit_leg_speeds(&last, &mut next, |_| 0.1);
+        assert!((f - 0.5).abs() < 1e-12, "{f}");
+        assert!((next[JointId::LeftKneePitch].unwrap() + 0.1).abs() < 1e-12);
+        assert!((next[JointId::LeftAnklePitch].unwrap() - 0.04).abs() < 1e-12);
+        assert!((next[JointId::LeftHipPitch].unwrap() - 0.005).abs() < 1e-12);
+        assert_eq!(next[JointId::RightKneePitch], Some(0.01));
+        // the arms are not the walk's to limit, a joint without a target
+        // stays without one
+        assert_eq!(next[JointId::LeftShoulderPitch], None);
+        // within the limits nothing changes
+        let before = next;
+        let f = limit_leg_speeds(&before, &mut next, |_| 0.1);
+        assert_eq!((f, &next), (1.0, &before));
+    }
+
+    /// Largest leg joint target change per cycle over its type's top
+    /// speed, walking forward at 0.8 m/s (after the start).
+    fn worst_speed_ratio(t: RobotType, fraction: f64) -> f64 {
+        let mut p = WalkParameterSet::builtin().for_type(t).clone();
+        p.leg_speed_fraction = fraction;
+        let mut skill = WalkSkill::new(p, t, &StandPose::builtin());
+        let cmd = WalkCommand {
+            forward: 0.8,
+            ..Default::default()
+        };
+        let mut last: Option<Joints<Option<f64>>> = None;
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let out = skill.step(WalkRequest::Walk(cmd), Some(Vector3::new(0.3, -0.2, 0.0)));
+            if let Some(l) = &last {
+                for j in legs().iter().flatten() {
+                    let d = (out.targets[*j].unwrap() - l[*j].unwrap()).abs() / CYCLE;
+                    worst = worst.max(d / skill.max_speed[*j]);
+                }
+            }
+            last = Some(out.targets);
+        }
+        worst
+    }
+
+    #[test]
+    fn the_leg_speed_limit_keeps_every_leg_joint_within_its_top_speed() {
+        for t in RobotType::ALL {
+            // the built-in fast walk asks for more than the motors give
+            assert!(worst_speed_ratio(t, 0.0) > 1.2, "type {}", t.id());
+            let limited = worst_speed_ratio(t, 0.9);
+            assert!(limited <= 0.9 + 1e-9, "type {}: {limited}", t.id());
+        }
+    }
+
+    #[test]
     fn ik_targets_reproduce_the_planned_feet_for_every_type() {
         let set = WalkParameterSet::builtin();
         for t in RobotType::ALL {
-            let mut skill = WalkSkill::new(set.for_type(t).clone(), t, &StandPose::builtin());
+            // the plan itself: without the speed limit, which lets the
+            // targets lag it (tested on its own above)
+            let mut p = set.for_type(t).clone();
+            p.leg_speed_fraction = 0.0;
+            let mut skill = WalkSkill::new(p, t, &StandPose::builtin());
             let cmd = WalkCommand {
                 forward: 0.3,
                 left: 0.05,
