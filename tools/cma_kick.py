@@ -6,19 +6,24 @@ long_rel_desired_pos_y in params/kick.toml); it becomes a data folder
 (links to the worktree's files, its own motions/kick_long.toml and
 params/kick.toml) and is scored by N kicks:
 
-  fitness = mean travel + HEIGHT_GAIN (5) * mean max ball height
-            - FALL_PENALTY (6 m) * falls / N - 0.1 * median |direction error|
+  fitness = mean travel + HEIGHT_GAIN (--height-gain, 5) * mean max ball height
+            + --launch-gain (0) * mean launch speed (the bench's launch_mps)
+            - FALL_PENALTY (--fall-penalty, 6 m) * falls / N
+            - --dir-weight (0.1) * median |direction error|
 
-(the height term rewards the lofted kick the search is after; the ball
-place's distance gene is kept >= 0.06 m: nearer, the approach walks into the
-ball before the kick starts, which the bench counts as travel)
+(the height term rewarded session 3's lofted kick; the launch speed is the
+kick's own, less noisy than the travel: live, travel ~ 1 s x launch speed.
+The ball place's distance gene is kept >= 0.09 m: nearer, the approach walks
+into the ball before the kick starts, which the bench counts as travel; live,
+0.06 and 0.08 dribbled)
 
   tools/cma_kick.py --type 0 --trials 3 --generations 30 --out /tmp/kk/run1
   tools/cma_kick.py --type 1 --base type0.json --start type0.json ...   # type 1's overrides
   tools/cma_kick.py --eval genome.json --type 0 --trials 4 --out /tmp/kk/probe  # one genome
 
-Writes --out/log.jsonl (one line a sample) and --out/best.json (the best
-genome so far). Dev tool: it only runs nao3d commands.
+Writes --out/log.jsonl (one line a sample), --out/best.json (the best
+genome so far) and --out/mean.json (the search distribution's mean, which
+a noisy score makes the better pick to re-measure). Dev tool: it only runs nao3d commands.
 """
 import argparse, json, os, re, subprocess, sys
 import cma
@@ -29,7 +34,7 @@ import kick_long_gen as gen
 FALL_PENALTY = 6.0
 HEIGHT_GAIN = 5.0
 BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
-BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.06, -0.08, -15.0], [0.2, 0.08, 30.0]
+BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.09, -0.08, -15.0], [0.2, 0.08, 30.0]
 
 
 def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
@@ -62,15 +67,18 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
         fh.write(text)
 
 
-def score(report, trials):
+def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, dir_weight=0.1,
+          launch_gain=0.0):
     rows = report["rows"]
+    launch = [r["values"][7] for r in rows if len(r["values"]) > 7]
     travel = [r["values"][0] for r in rows]
     falls = sum(r["values"][4] for r in rows)
     height = [r["values"][5] for r in rows]
     d = report["settings"].get("median_abs_dir_err_deg") or 30.0
     n = max(len(travel), 1)
     mean = sum(travel) / n
-    f = mean + HEIGHT_GAIN * sum(height) / n - FALL_PENALTY * falls / max(trials, 1) - 0.1 * d
+    f = mean + height_gain * sum(height) / n - fall_penalty * falls / max(trials, 1) - dir_weight * d
+    f += launch_gain * sum(launch) / max(len(launch), 1)
     return f, mean, falls, max(height, default=0.0)
 
 
@@ -98,6 +106,15 @@ def main():
     a.add_argument("--eval", help="JSON genome: score it once (--trials kicks) and print the rows")
     a.add_argument("--servers", type=int, default=1)
     a.add_argument("--free", help="comma-separated gene names to search; the rest stay at --start")
+    a.add_argument("--height-gain", type=float, default=HEIGHT_GAIN,
+                   help="score per metre of mean max ball height (0: travel only)")
+    a.add_argument("--fall-penalty", type=float, default=FALL_PENALTY,
+                   help="score lost per fall rate (m)")
+    a.add_argument("--launch-gain", type=float, default=0.0,
+                   help="score per m/s of mean launch speed (the bench's launch_mps: the kick's "
+                        "own speed, less noisy than the travel)")
+    a.add_argument("--dir-weight", type=float, default=0.1,
+                   help="score lost per degree of median direction error")
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
     # the run's params/kick.toml, read once: edits to the worktree's file
@@ -114,7 +131,8 @@ def main():
         for r in report["rows"]:
             print(" ".join(f"{c}={v:.3f}" if isinstance(v, float) else f"{c}={v}"
                            for c, v in zip(report["columns"], r["values"])))
-        print("score %.3f mean %.3f falls %d max_z %.3f" % score(report, args.trials))
+        print("score %.3f mean %.3f falls %d max_z %.3f" % score(report, args.trials, args.height_gain, args.fall_penalty,
+                                          args.dir_weight, args.launch_gain))
         return
     # search in [0, 1] per free coordinate
     names = gen.NAMES + BALL
@@ -138,7 +156,9 @@ def main():
             x = to_x(u)
             try:
                 out = run(nao3d, args, f"{args.out}/s{k}", x, base)
-                f, mean, falls, z = score(json.loads(out.strip().splitlines()[-1]), args.trials)
+                f, mean, falls, z = score(json.loads(out.strip().splitlines()[-1]), args.trials,
+                                          args.height_gain, args.fall_penalty,
+                                          args.dir_weight, args.launch_gain)
             except Exception as e:  # a failed run scores as the worst
                 print("failed:", e, file=sys.stderr)
                 f, mean, falls, z = -10.0, 0.0, args.trials, 0.0
@@ -154,6 +174,9 @@ def main():
                 best = (f, x)
                 open(f"{args.out}/best.json", "w").write(json.dumps(x))
         es.tell(us, fs)
+        # the distribution's mean: a noisy score's best sample is partly
+        # luck, the mean is what a re-measure should confirm
+        open(f"{args.out}/mean.json", "w").write(json.dumps(to_x(es.result.xfavorite)))
         print(f"gen {g}: best {-min(fs):.3f} overall {best[0]:.3f}", flush=True)
 
 

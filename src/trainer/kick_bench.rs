@@ -17,7 +17,10 @@
 //! timeout: the kick may still come); travel is rest point to start; the
 //! direction error is its bearing against the order's (counted only past
 //! [`DIRECTION_MIN_TRAVEL`]); a fall is the torso under
-//! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial.
+//! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial; the launch speed
+//! is the ball's fastest (3D) speed between two monitor samples in the
+//! trial: what the kick gave it (drag, bounces and the roll only slow it;
+//! the contact time can be an approach's nudge before the kick).
 
 use std::process::ExitCode;
 
@@ -74,7 +77,7 @@ pub struct KickArgs {
 }
 
 /// The kick bench's columns (the runner appends `wall_s`).
-pub const KICK_COLUMNS: [&str; 7] = [
+pub const KICK_COLUMNS: [&str; 8] = [
     "travel_m",
     "dir_err_deg",
     "dist_err_m",
@@ -82,6 +85,7 @@ pub const KICK_COLUMNS: [&str; 7] = [
     "fell",
     "max_ball_z_m",
     "roll_s",
+    "launch_mps",
 ];
 
 /// One kick trial, measured from monitor samples (global frame).
@@ -104,6 +108,10 @@ pub struct KickTrack {
     pub roll: Option<f64>,
     pub fell: bool,
     pub max_ball_z: f64,
+    /// The ball's peak speed in the trial, m/s.
+    pub launch_speed: f64,
+    /// The previous sample's time and ball centre (for the launch speed).
+    previous: Option<(f64, [f64; 3])>,
 }
 
 impl KickTrack {
@@ -121,6 +129,8 @@ impl KickTrack {
             roll: None,
             fell: false,
             max_ball_z: 0.0,
+            launch_speed: 0.0,
+            previous: None,
         }
     }
 
@@ -135,6 +145,13 @@ impl KickTrack {
         if self.contact.is_none() && moved > CONTACT_MOVE {
             self.contact = Some(time - t0);
         }
+        if let Some((tp, p)) = self.previous {
+            if time > tp {
+                let d = (ball[0] - p[0]).hypot(ball[1] - p[1]).hypot(ball[2] - p[2]);
+                self.launch_speed = self.launch_speed.max(d / (time - tp));
+            }
+        }
+        self.previous = Some((time, ball));
         let Some(contact) = self.contact else {
             self.last = Some((time, xy));
             if time - t0 > timeout {
@@ -227,6 +244,7 @@ impl RobotTrack for KickTrack {
             f64::from(u8::from(self.fell)),
             self.max_ball_z,
             self.roll.unwrap_or(f64::NAN),
+            self.launch_speed,
         ]
     }
 }
@@ -303,6 +321,7 @@ impl RobotBench for KickBench {
             "median_abs_dist_err_m": median(col(2).map(f64::abs)),
             "median_contact_s": median(col(3)),
             "falls": col(4).sum::<f64>(),
+            "median_launch_mps": median(col(7)),
         })
     }
 
@@ -351,7 +370,7 @@ impl RobotBench for KickBench {
         let f = |k: &str| s[k].as_f64().map_or("-".to_owned(), |v| format!("{v:.2}"));
         Some(format!(
             "type {} {}: mean travel {} m, median {} m, median |direction error| {} deg, \
-             median |distance error| {} m, median contact {} s, falls {}",
+             median |distance error| {} m, median contact {} s, falls {}, median launch {} m/s",
             self.robot_type,
             s["kick"].as_str().unwrap_or("?"),
             f("mean_travel_m"),
@@ -360,6 +379,7 @@ impl RobotBench for KickBench {
             f("median_abs_dist_err_m"),
             f("median_contact_s"),
             f("falls"),
+            f("median_launch_mps"),
         ))
     }
 }
@@ -451,6 +471,10 @@ mod tests {
         let row = t.values();
         assert_eq!(row.len(), KICK_COLUMNS.len());
         assert!((row[2] - (t.travel() - 4.0)).abs() < 1e-12);
+        // the path's launch: from rest to 0.294 m high, 0.1 m along x and
+        // 0.007 m along y in the 0.04 s step that crosses the contact
+        let step = 0.1f64.hypot(0.007).hypot(0.294 - BALL_Z) / 0.04;
+        assert!((t.launch_speed - step).abs() < 1e-6, "{}", t.launch_speed);
     }
 
     #[test]
@@ -468,6 +492,30 @@ mod tests {
         assert_eq!(t.travel(), 0.0);
         assert_eq!(t.direction_error(0.0), None);
         assert!(t.values()[3].is_nan());
+        assert_eq!(t.launch_speed, 0.0);
+    }
+
+    /// The launch speed is the kick's, not an approach's nudge before it.
+    #[test]
+    fn launch_speed_is_the_kicks_peak() {
+        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
+        let mut x = 0.0;
+        let mut time = 0.0;
+        for k in 0..80 {
+            // a 4 cm nudge at 1 m/s (the contact), still, then the kick
+            // at 3 m/s (t = 0.84), slowing by 2 % a sample
+            let v = match k {
+                0 => 0.0,
+                1 => 1.0,
+                2..=20 => 0.0,
+                _ => 3.0 * 0.98f64.powi(k - 21),
+            };
+            x += v * 0.04;
+            time += 0.04;
+            t.sample(time, [x, 0.0, BALL_Z], 0.36);
+        }
+        assert!((t.contact.unwrap() - 0.04).abs() < 1e-9, "{:?}", t.contact);
+        assert!((t.launch_speed - 3.0).abs() < 1e-9, "{}", t.launch_speed);
     }
 
     #[test]
