@@ -10,6 +10,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::approach::{approach_side, approach_with_side, ApproachStep, Tolerances};
 use super::long_kick::LongKickMotion;
+use super::parameters::KickParameters;
 use super::skill::{KickKind, KickSkill};
 use crate::protocol::{Joints, RobotType};
 use crate::skills::joint_control::CYCLE;
@@ -101,7 +102,7 @@ impl KickBehaviour {
     pub fn new(skill: KickSkill) -> KickBehaviour {
         KickBehaviour {
             tolerances: Tolerances::from_parameters(skill.parameters()),
-            long_tolerances: long_tolerances(&skill, [0.0; 8]),
+            long_tolerances: long_tolerances(skill.parameters(), [0.0; 8]),
             deltas: [0.0; 8],
             long: None,
             keyframe: None,
@@ -128,7 +129,7 @@ impl KickBehaviour {
     /// Uses a setplay's approach deltas (thesis §4.4 order).
     pub fn set_deltas(&mut self, deltas: [f64; 8]) {
         self.tolerances = Tolerances::from_parameters(self.skill.parameters()).with_deltas(deltas);
-        self.long_tolerances = long_tolerances(&self.skill, deltas);
+        self.long_tolerances = long_tolerances(self.skill.parameters(), deltas);
         self.deltas = deltas;
     }
 
@@ -333,17 +334,22 @@ impl KickBehaviour {
     }
 }
 
-/// The keyframe kick's approach tolerances: the IK kick's box and angles
-/// around the keyframe kick's own wanted ball place, with a setplay's
-/// deltas.
-fn long_tolerances(skill: &KickSkill, deltas: [f64; 8]) -> Tolerances {
-    let p = skill.parameters();
+/// The keyframe kick's approach tolerances: the IK kick's box depth and
+/// angles around the keyframe kick's own wanted ball place, its own
+/// lateral tolerance (`long_max_y_error`), with a setplay's deltas.
+/// Live, the IK kick's +-3.5 cm let the orbit of a 45 deg kick end with the
+/// ball 1.7-3 cm inward of its place, and type 4's ball went 3-29 deg off;
+/// tighter, the last corrections pushed the ball (docs/BENCHMARKS.md,
+/// issue 7).
+fn long_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
     let base = Tolerances::from_parameters(p);
     Tolerances {
         dist_to_ball: p.long_dist_to_ball,
         rel_desired_pos_y: p.long_rel_desired_pos_y,
         min_x: base.min_x - p.dist_to_ball + p.long_dist_to_ball,
         max_x: base.max_x - p.dist_to_ball + p.long_dist_to_ball,
+        min_y: -p.long_max_y_error,
+        max_y: p.long_max_y_error,
         kick_angle: p.long_kick_angle_deg.to_radians(),
         ..base
     }
@@ -352,7 +358,29 @@ fn long_tolerances(skill: &KickSkill, deltas: [f64; 8]) -> Tolerances {
 
 #[cfg(test)]
 mod tests {
-    use super::{KickKind, KickOrder};
+    use super::{long_tolerances, KickKind, KickOrder};
+    use crate::protocol::RobotType;
+    use crate::skills::kick::parameters::KickParameterSet;
+
+    /// The keyframe kick's box: its own ball place and lateral tolerance,
+    /// the IK kick's depth moved to that place, a setplay's deltas on top.
+    #[test]
+    fn long_tolerances_use_the_keyframe_kicks_place_and_width() {
+        let mut p = KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone();
+        p.long_dist_to_ball = 0.11;
+        p.long_max_y_error = 0.012;
+        p.dist_to_ball = 0.06;
+        p.dist_to_ball_min_x = 0.045;
+        let t = long_tolerances(&p, [0.0; 8]);
+        assert_eq!((t.min_y, t.max_y), (-0.012, 0.012));
+        assert!((t.min_x - 0.095).abs() < 1e-12, "{}", t.min_x);
+        assert_eq!(t.dist_to_ball, 0.11);
+        let mut d = [0.0; 8];
+        d[4] = 0.01;
+        assert!((long_tolerances(&p, d).max_y - 0.022).abs() < 1e-12);
+    }
 
     #[test]
     fn kick_orders_parse_and_bad_ones_are_refused() {

@@ -63,6 +63,10 @@ pub struct KickParameters {
     /// with the hip yaw-pitch and send the ball 20-30 deg off the robot's
     /// heading (magmaOffenburg's Kick11m KICK_ANGLE, FCP's kick bias).
     pub long_kick_angle_deg: f64,
+    /// The keyframe kick's lateral tolerance: the ball may lie this far
+    /// either side of its wanted lateral place when the kick starts, m
+    /// (the IK kick has `dist_to_ball_min_y`/`max_y`).
+    pub long_max_y_error: f64,
     /// Passes by the keyframe kick: (distance m, strike stretch) points
     /// measured live, the nearest one played; the stretch (>= 1)
     /// lengthens its strike frames.
@@ -292,6 +296,7 @@ impl KickParameters {
         }
         for (name, v, hi) in [
             ("side_hysteresis", self.side_hysteresis, 0.2),
+            ("long_max_y_error", self.long_max_y_error, 0.1),
             ("hold_margin", self.hold_margin, 0.1),
             ("hold_angle_deg", self.hold_angle_deg, 20.0),
             ("settle_time", self.settle_time, 3.0),
@@ -360,17 +365,17 @@ mod tests {
 
     #[test]
     fn overrides_unknown_fields_and_bad_values() {
-        // (the file has [type.3] and [type.4] blocks of its own)
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwind_back = 0.123\n");
+        // (the file has [type.1] to [type.4] blocks of its own; [type.0] is free)
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nwind_back = 0.123\n");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::ALL[2]).wind_back, 0.123);
+        assert_eq!(set.for_type(RobotType::ALL[0]).wind_back, 0.123);
         assert_ne!(set.for_type(RobotType::ALL[1]).wind_back, 0.123);
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.2]\nwobble = 1.0\n");
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nwobble = 1.0\n");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_KICK_TOML}\n[type.9]\nwind_back = 0.1\n");
         assert!(KickParameterSet::parse(Path::new("k.toml"), &text).is_err());
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.1]\nstrike_duration = 0.0\n");
+        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nstrike_duration = 0.0\n");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("strike_duration"), "{e}");
         let text = DEFAULT_KICK_TOML.replace("wind_back = ", "wind_backs = ");
@@ -384,7 +389,7 @@ mod tests {
             "rearm_after = 1e9",
             "ball_max_age = nan",
         ] {
-            let text = format!("{DEFAULT_KICK_TOML}\n[type.1]\n{bad}\n");
+            let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\n{bad}\n");
             let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
             let field = bad.split(' ').next().unwrap_or("");
             assert!(e.to_string().contains(field), "{bad}: {e}");
