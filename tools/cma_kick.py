@@ -37,6 +37,21 @@ BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
 BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.09, -0.08, -15.0], [0.2, 0.08, 30.0]
 
 
+def with_type_values(text, robot_type, values):
+    """`text` (a params file) with `values` set in its [type.N] block: the
+    block's own lines of those names replaced, or a new block appended (a
+    second [type.N] header is a TOML error)."""
+    lines = [f"{name} = {v:.4f}" for name, v in values.items()]
+    m = re.search(rf"(?m)^\[type\.{robot_type}\]\s*$", text)
+    if not m:
+        return text + f"\n[type.{robot_type}]\n" + "".join(l + "\n" for l in lines)
+    end = re.compile(r"(?m)^\[").search(text, m.end())
+    end = end.start() if end else len(text)
+    block = "".join(l for l in text[m.end():end].splitlines(keepends=True)
+                    if l.split("=")[0].strip() not in values)
+    return text[:m.end()] + "\n" + "\n".join(lines) + block + text[end:]
+
+
 def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
     """A data folder for genome x; with `base` (the type-0 genome), x is
     robot_type's override: frame overrides and a [type.N] ball place."""
@@ -61,8 +76,7 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
         for name, v in zip(BALL, ball):
             text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
     else:
-        text += f"\n[type.{robot_type}]\n" + "".join(
-            f"{name} = {v:.4f}\n" for name, v in zip(BALL, ball))
+        text = with_type_values(text, robot_type, dict(zip(BALL, ball)))
     with open(f"{folder}/params/kick.toml", "w") as fh:
         fh.write(text)
 
