@@ -19,6 +19,7 @@ use std::time::Instant;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
+use nao3d::agent::brain::Brain;
 use nao3d::agent::data::PlayerData;
 use nao3d::protocol::{parse, RobotType};
 
@@ -55,6 +56,16 @@ const RECORDINGS: [Recording; 3] = [
     },
 ];
 
+/// One player cycle on one server message, as `nao3d player` runs it
+/// (a malformed message is skipped there too; the recordings have none).
+fn cycle(brain: &mut Brain, line: &str, out: &mut String) {
+    if let Ok(p) = parse(black_box(line.as_bytes())) {
+        brain.perceive(&p);
+        out.clear();
+        brain.act(out);
+    }
+}
+
 /// Times every cycle of `rec` `repeats` times, each run on a fresh brain
 /// (the replay is deterministic, so cycle k does the same work each run);
 /// returns the fastest time of each cycle, s. On a shared, loaded machine
@@ -68,11 +79,7 @@ fn fastest_cycles(data: &PlayerData, rec: &Recording, repeats: usize) -> Vec<f64
         let mut brain = data.brain(rec.robot_type, rec.unum, rec.team);
         for (k, line) in lines.iter().enumerate() {
             let t = Instant::now();
-            if let Ok(p) = parse(black_box(line.as_bytes())) {
-                brain.perceive(&p);
-                out.clear();
-                brain.act(&mut out);
-            }
+            cycle(&mut brain, line, &mut out);
             best[k] = best[k].min(t.elapsed().as_secs_f64());
             black_box(out.len());
         }
@@ -120,11 +127,7 @@ fn bench_cycle(c: &mut Criterion) {
                 let mut brain = data.brain(rec.robot_type, rec.unum, rec.team);
                 let mut out = String::with_capacity(4096);
                 for line in &lines {
-                    if let Ok(p) = parse(black_box(line.as_bytes())) {
-                        brain.perceive(&p);
-                        out.clear();
-                        brain.act(&mut out);
-                    }
+                    cycle(&mut brain, line, &mut out);
                 }
                 out.len()
             })
