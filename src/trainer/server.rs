@@ -15,6 +15,13 @@
 //! and removes its `HOME`. A server whose ports were taken stays up without
 //! listening and says nothing, so start-up waits until *this* process listens
 //! on both ports (its socket inodes in `/proc`), and retries on new ports.
+//!
+//! A bench killed from outside (an optimizer's time-out sends SIGKILL) runs
+//! no drop, and a sync-mode server left without agents spins at full speed
+//! for ever (one burnt 70 % of a core for 22 minutes here, slowing every
+//! other measurement). So the server is started through util-linux's
+//! `setpriv --pdeathsig KILL`, which makes the kernel kill it when the
+//! thread that started it dies ([`dying_with_parent`]).
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -104,6 +111,29 @@ pub fn server_binary(settings: &ServerSettings) -> Result<PathBuf, ServerError> 
 /// Whether an rcssserver3d is installed (for tests that skip without one).
 pub fn is_installed() -> bool {
     server_binary(&ServerSettings::default()).is_ok()
+}
+
+/// A command that runs `program` and is killed (SIGKILL) by the kernel when
+/// the thread that spawns it dies (prctl `PR_SET_PDEATHSIG`, set by
+/// util-linux's `setpriv`, which then execs `program`: same PID, same
+/// arguments). The signal follows the spawning *thread*, not the process:
+/// the trainer spawns from its current-thread runtime, i.e. the main thread.
+/// Without `setpriv` on the `PATH` it is a plain command (and says so).
+pub fn dying_with_parent(program: &Path) -> Command {
+    match find_on_path("setpriv") {
+        Some(setpriv) => {
+            let mut c = Command::new(setpriv);
+            c.args(["--pdeathsig", "KILL", "--"]).arg(program);
+            c
+        }
+        None => {
+            warn!(
+                "setpriv (util-linux) not on the PATH: {} will outlive a killed bench",
+                program.display()
+            );
+            Command::new(program)
+        }
+    }
 }
 
 /// `share/<sub>/<file>` beside the binary's prefix, or in the usual places.
@@ -311,7 +341,7 @@ impl LocalServer {
         let log = home.path().join("server.log");
         let out = std::fs::File::create(&log)?;
         let err = out.try_clone()?;
-        let child = Command::new(binary)
+        let child = dying_with_parent(binary)
             .arg("--agent-port")
             .arg(agent_port.to_string())
             .arg("--server-port")
@@ -465,6 +495,83 @@ mod tests {
     fn free_ports_are_distinct_and_nonzero() {
         let a = free_port().unwrap();
         assert_ne!(a, 0);
+    }
+
+    /// Whether `pid` is gone (or a zombie: dead, not yet reaped).
+    fn is_dead(pid: u32) -> bool {
+        match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+            Err(_) => true,
+            Ok(stat) => stat
+                .rsplit_once(')')
+                .is_some_and(|(_, rest)| rest.trim_start().starts_with('Z')),
+        }
+    }
+
+    /// Runs this test binary again as a parent that starts a long `sleep`
+    /// with [`dying_with_parent`] and says its PID; SIGKILLs that parent and
+    /// checks that the sleep died with it.
+    #[test]
+    fn a_child_dies_with_its_parent() {
+        const ROLE: &str = "NAO3D_TEST_PDEATHSIG_PARENT";
+        let Some(sleep) = find_on_path("sleep") else {
+            eprintln!("skipped: no sleep on the PATH");
+            return;
+        };
+        if std::env::var_os(ROLE).is_some() {
+            let mut child = dying_with_parent(&sleep).arg("60").spawn().unwrap();
+            println!("SLEEPER {}", child.id());
+            std::thread::sleep(Duration::from_secs(60));
+            let _ = child.kill();
+            let _ = child.wait();
+            return;
+        }
+        if find_on_path("setpriv").is_none() {
+            eprintln!("skipped: no setpriv (util-linux) on the PATH");
+            return;
+        }
+        use std::io::BufRead;
+        let mut parent = Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "trainer::server::tests::a_child_dies_with_its_parent",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env(ROLE, "1")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let out = std::io::BufReader::new(parent.stdout.take().unwrap());
+        let sleeper: u32 = out
+            .lines()
+            .map_while(Result::ok)
+            .find_map(|l| {
+                // libtest writes "test <name> ... " before it on the same line
+                l.split_once("SLEEPER ")
+                    .and_then(|(_, p)| p.trim().parse().ok())
+            })
+            .expect("the parent names its sleep");
+        // setpriv sets the signal, then execs: wait for the exec (killing
+        // the parent before setpriv's prctl would leave nothing to test)
+        let spawned = Instant::now();
+        while std::fs::read_to_string(format!("/proc/{sleeper}/comm"))
+            .map_or(true, |c| c.trim() != "sleep")
+            && spawned.elapsed() < Duration::from_secs(5)
+        {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        assert!(!is_dead(sleeper), "the sleep runs while its parent does");
+        parent.kill().unwrap();
+        parent.wait().unwrap();
+        let killed = Instant::now();
+        while !is_dead(sleeper) && killed.elapsed() < Duration::from_secs(5) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        assert!(
+            is_dead(sleeper),
+            "sleep {sleeper} outlived its killed parent"
+        );
     }
 
     #[test]
