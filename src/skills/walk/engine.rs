@@ -137,9 +137,10 @@ pub struct WalkEngine {
     current: Option<ActiveStep>,
     plan: VecDeque<PlannedStep>,
     step_cycles: usize,
-    /// Cycles of the weight shifts before the first and after the last
-    /// step.
+    /// Cycles of the weight shift after the last step.
     shift_cycles: usize,
+    /// Cycles of the weight shift before the first step from standing.
+    start_shift_cycles: usize,
     double_support_cycles: usize,
     last_torso: Isometry2<f64>,
     last_forward: f64,
@@ -209,6 +210,11 @@ impl WalkEngine {
             as usize)
             .min(step_cycles - 2);
         let shift_cycles = ((params.shift_duration / dt).round() as usize).max(step_cycles);
+        let start_shift_cycles = if params.start_shift_duration > 0.0 {
+            ((params.start_shift_duration / dt).round() as usize).max(step_cycles)
+        } else {
+            shift_cycles
+        };
         let half = params.foot_separation / 2.0;
         WalkEngine {
             preview,
@@ -221,6 +227,7 @@ impl WalkEngine {
             plan: VecDeque::with_capacity(16),
             step_cycles,
             shift_cycles,
+            start_shift_cycles,
             double_support_cycles,
             last_torso: Isometry2::identity(),
             last_forward: 0.0,
@@ -413,7 +420,7 @@ impl WalkEngine {
                             forward: 0.0,
                             zmp_from: last_zmp,
                             zmp_to: to,
-                            cycles: self.shift_cycles,
+                            cycles: self.start_shift_cycles,
                         });
                         f
                     }
@@ -811,6 +818,21 @@ mod tests {
         worst
     }
 
+    /// The largest gap between the ZMP the CoM's acceleration implies
+    /// (p = x - z/g x'') and the one the engine reports, and its cycle.
+    fn lipm_residual(xs: &[(Vector2<f64>, Vector2<f64>, Vector2<f64>)], z_c: f64) -> (f64, usize) {
+        let mut worst = (0.0f64, 0);
+        for (k, w) in xs.windows(3).enumerate() {
+            let acc = (w[2].0 - 2.0 * w[1].0 + w[0].0) / (DT * DT);
+            let zmp = w[1].0 - acc * z_c / crate::skills::walk::preview::GRAVITY;
+            let d = (zmp - w[1].1).norm();
+            if d > worst.0 {
+                worst = (d, k + 1);
+            }
+        }
+        worst
+    }
+
     fn in_foot(p: &Vector2<f64>, foot: &Isometry2<f64>, margin: f64) -> bool {
         let local = foot.inverse() * Point2::from(*p);
         local.x.abs() <= HALF_LENGTH + margin && local.y.abs() <= HALF_WIDTH + margin
@@ -1052,6 +1074,90 @@ mod tests {
         let (long, supported) = worst(0.4);
         assert!(long < 0.7 * short, "overshoot {long} m vs {short} m");
         assert!(supported, "the ZMP stays in the support polygon");
+    }
+
+    /// The CoM, the ZMP and the ZMP reference of each cycle.
+    type Cycles = Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)>;
+
+    /// Cycles until the first foot leaves the ground, the cycles of the
+    /// first `n` whose ZMP lies farther than `margin` outside the support
+    /// polygon, and the CoM, ZMP and reference of each, walking forward at
+    /// `v` from standing.
+    fn start_of(p: &WalkParameters, v: f64, n: usize, margin: f64) -> (usize, usize, Cycles) {
+        let mut e = WalkEngine::new(p.clone(), DT);
+        let cmd = WalkRequest::Walk(WalkCommand {
+            forward: v,
+            ..Default::default()
+        });
+        let (mut lift, mut outside, mut xs) = (None, 0, Vec::with_capacity(n));
+        for k in 0..n {
+            let r = e.reference(0);
+            let out = e.step(cmd);
+            if out.support.is_some() && lift.is_none() {
+                lift = Some(k);
+            }
+            outside += usize::from(!zmp_supported(&e, &out, margin));
+            xs.push((e.com(), e.zmp(), r));
+        }
+        (lift.unwrap_or(n), outside, xs)
+    }
+
+    /// The quick start (`start_shift_duration` of one step) on the tuned
+    /// set: the first foot lifts off as many cycles earlier as the shift is
+    /// shorter and the CoM obeys the LIPM from the first cycles on. The
+    /// ZMP has less time to reach the support foot: measured (0.3, 0.6 and
+    /// 1 m/s), 3-6 cycles of the first 80 lie more than 1 cm outside the
+    /// support polygon against the full shift's 2, at most 3 more than 3 cm
+    /// (the full shift: 2), and no more than the full shift's 2 farther
+    /// than 4 cm (the first cycles of any start). The stop keeps the full
+    /// shift back to the middle.
+    #[test]
+    fn a_quick_start_lifts_off_earlier_and_keeps_its_zmp_near_the_support() {
+        let mut slow = builtin_engine().parameters().clone();
+        slow.start_shift_duration = 0.0;
+        let mut quick = slow.clone();
+        quick.start_shift_duration = quick.step_duration;
+        let full = WalkEngine::new(slow.clone(), DT).start_shift_cycles;
+        let short = WalkEngine::new(quick.clone(), DT).start_shift_cycles;
+        assert!(short < full, "{short} vs {full} cycles");
+        for v in [0.3, 0.6, 1.0] {
+            let (lift_slow, far_slow, _) = start_of(&slow, v, 80, 0.04);
+            let (lift_quick, far_quick, xs) = start_of(&quick, v, 80, 0.04);
+            assert_eq!(lift_slow - lift_quick, full - short, "v {v}");
+            assert!(far_quick <= far_slow, "v {v}: {far_quick} vs {far_slow}");
+            let (_, near_quick, _) = start_of(&quick, v, 80, 0.03);
+            assert!(near_quick <= 3, "v {v}: {near_quick} cycles 3 cm out");
+            let (residual, k) = lipm_residual(&xs[1..], quick.com_height);
+            assert!(
+                residual < 0.01,
+                "v {v}: LIPM off by {residual} m, cycle {k}"
+            );
+        }
+        // the stop: as many cycles from the last foot down to standing
+        let stop_cycles = |p: &WalkParameters| {
+            let mut e = WalkEngine::new(p.clone(), DT);
+            let cmd = WalkRequest::Walk(WalkCommand {
+                forward: 0.5,
+                ..Default::default()
+            });
+            for _ in 0..100 {
+                e.step(cmd);
+            }
+            let (mut last_single, mut standing) = (0, None);
+            for k in 0..200 {
+                let out = e.step(WalkRequest::Stand);
+                if out.support.is_some() {
+                    last_single = k;
+                }
+                if out.mode == WalkMode::Standing && standing.is_none() {
+                    standing = Some(k);
+                }
+            }
+            standing.map(|k| k - last_single)
+        };
+        let (a, b) = (stop_cycles(&slow), stop_cycles(&quick));
+        assert_eq!(a, b);
+        assert!(a.is_some_and(|n| n >= full), "{a:?} vs {full}");
     }
 
     /// The torso's pitch in the walk frame, from the feet in the torso

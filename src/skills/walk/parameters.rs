@@ -24,6 +24,14 @@ pub struct WalkParameters {
     /// foot to do it.
     #[serde(default)]
     pub shift_duration: f64,
+    /// Duration of the first weight shift alone (from standing), s, at
+    /// least `step_duration`; absent or 0: `shift_duration`. A forward walk
+    /// "from standing" counts its start: the 0.22 s shift the stop wants
+    /// (a calm CoM before a kick) cost 0.1 s of every 10 m sprint, and a
+    /// shift of one step walked the 10 m 1 % faster with no fall (live,
+    /// 2026-12-13, types 0, 2).
+    #[serde(default)]
+    pub start_shift_duration: f64,
     /// Fraction of a step with both feet on the ground, at its end.
     pub double_support_ratio: f64,
     /// Height of the pendulum (the CoM over the ground) for the dynamics.
@@ -186,11 +194,13 @@ impl WalkParameters {
                 self.swing_ramp
             ));
         }
-        if self.shift_duration > 2.0 {
-            return Err(format!(
-                "shift_duration = {}: at most 2 s",
-                self.shift_duration
-            ));
+        for (name, v) in [
+            ("shift_duration", self.shift_duration),
+            ("start_shift_duration", self.start_shift_duration),
+        ] {
+            if v > 2.0 {
+                return Err(format!("{name} = {v}: at most 2 s"));
+            }
         }
         if !(0.0..=5.0).contains(&self.tilt_time_constant) {
             return Err(format!(
@@ -224,6 +234,7 @@ impl WalkParameters {
             self.torso_pitch_deg,
             self.torso_pitch_deg_per_mps,
             self.shift_duration,
+            self.start_shift_duration,
             self.swing_ramp,
             self.forward_trim,
             self.foot_lift,
@@ -266,9 +277,10 @@ mod tests {
 
     #[test]
     fn overrides_apply_to_one_type_only() {
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.4]\nfoot_lift = 0.123\n");
+        // (the file has [type.1] to [type.4] blocks of its own; [type.0] is free)
+        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\nfoot_lift = 0.123\n");
         let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::new(4).unwrap()).foot_lift, 0.123);
+        assert_eq!(set.for_type(RobotType::new(0).unwrap()).foot_lift, 0.123);
         assert_ne!(set.for_type(RobotType::new(2).unwrap()).foot_lift, 0.123);
     }
 
