@@ -275,18 +275,24 @@ mod tests {
         }
     }
 
+    /// The built-in file with `line` added to its [type.2] block (every
+    /// type has a block of its own, and TOML forbids a second one).
+    fn with_type_2(line: &str) -> String {
+        assert!(DEFAULT_WALK_TOML.contains("\n[type.2]\n"));
+        DEFAULT_WALK_TOML.replacen("\n[type.2]\n", &format!("\n[type.2]\n{line}\n"), 1)
+    }
+
     #[test]
     fn overrides_apply_to_one_type_only() {
-        // (the file has [type.1] to [type.4] blocks of its own; [type.0] is free)
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\nfoot_lift = 0.123\n");
+        let text = with_type_2("foot_lift = 0.123");
         let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::new(0).unwrap()).foot_lift, 0.123);
-        assert_ne!(set.for_type(RobotType::new(2).unwrap()).foot_lift, 0.123);
+        assert_eq!(set.for_type(RobotType::new(2).unwrap()).foot_lift, 0.123);
+        assert_ne!(set.for_type(RobotType::new(1).unwrap()).foot_lift, 0.123);
     }
 
     #[test]
     fn unknown_fields_and_types_are_errors() {
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\nwobble = 1.0\n");
+        let text = with_type_2("wobble = 1.0");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_WALK_TOML}\n[type.7]\nfoot_lift = 0.1\n");
@@ -298,7 +304,7 @@ mod tests {
 
     #[test]
     fn out_of_range_values_are_errors() {
-        let text = format!("{DEFAULT_WALK_TOML}\n[type.0]\ncom_height = -1.0\n");
+        let text = with_type_2("com_height = -1.0");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("com_height"), "{e}");
     }
