@@ -275,8 +275,8 @@ mod tests {
         }
     }
 
-    /// The built-in file with `line` added to its [type.2] block (every
-    /// type has a block of its own, and TOML forbids a second one).
+    /// The built-in file with `line` (a field the block lacks) added to its
+    /// [type.2] block (TOML forbids a second [type.2]).
     fn with_type_2(line: &str) -> String {
         assert!(DEFAULT_WALK_TOML.contains("\n[type.2]\n"));
         DEFAULT_WALK_TOML.replacen("\n[type.2]\n", &format!("\n[type.2]\n{line}\n"), 1)
@@ -284,10 +284,14 @@ mod tests {
 
     #[test]
     fn overrides_apply_to_one_type_only() {
-        let text = with_type_2("foot_lift = 0.123");
+        let text = with_type_2("double_support_ratio = 0.123");
         let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
-        assert_eq!(set.for_type(RobotType::new(2).unwrap()).foot_lift, 0.123);
-        assert_ne!(set.for_type(RobotType::new(1).unwrap()).foot_lift, 0.123);
+        let ratio = |t| {
+            set.for_type(RobotType::new(t).unwrap())
+                .double_support_ratio
+        };
+        assert_eq!(ratio(2), 0.123);
+        assert_ne!(ratio(1), 0.123);
     }
 
     #[test]
