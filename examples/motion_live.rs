@@ -253,6 +253,7 @@ async fn trial(port: u16, scenario: &str, ty: RobotType, unum: u8) -> Result<Str
                 let input = GetUpInput {
                     posture,
                     body: &body,
+                    up_oriented: None,
                     robot_type: ty,
                     dt: CYCLE,
                 };

@@ -336,6 +336,7 @@ impl Brain {
         let input = GetUpInput {
             posture,
             body: &body,
+            up_oriented: Some(self.world.body.orientation.up_in_torso()),
             robot_type: self.robot_type,
             dt: crate::skills::joint_control::CYCLE,
         };
@@ -382,7 +383,13 @@ impl Brain {
         let fall = self.fall_handling(order);
         let (targets, speeds) = match (fall, order) {
             (Some((targets, speeds)), _) => {
-                self.walk.step(WalkRequest::Stand, self.gyro);
+                // the walk sees no rotation meanwhile: its balance feedback
+                // integrates the gyro into a tilt (a leaky integral, 0.5 s),
+                // which would hold the get-up's 90 deg turn and lean the
+                // fresh stand over at the hand-over (live, 2026-12-13:
+                // types 0, 2 and 4 stood up face down and fell again, 3-8
+                // times a trial); zero rates let it decay instead
+                self.walk.step(WalkRequest::Stand, Some(Vector3::zeros()));
                 (targets, speeds)
             }
             // the kick behaviour approaches with the walk, then kicks
@@ -694,6 +701,59 @@ mod tests {
             "{:?}",
             b.fall.state
         );
+    }
+
+    /// A fall and a rise with the torso turning at `rate` (deg/s, the
+    /// scene's gyro axes) while fall handling has the joints; the left hip
+    /// roll command (rad/s) just after it hands them back.
+    fn commands_after_a_rise(rate: &str) -> f64 {
+        let mut b = brain();
+        let mut out = String::new();
+        let play_on = "(GS (unum 3) (team left) (t 1.00) (pm PlayOn))";
+        b.perceive(&parse(play_on.as_bytes()).unwrap());
+        let perceive = |b: &mut Brain, acc: &str, out: &mut String| {
+            // the torso turns only while fall handling has the joints
+            let gyro = if b.is_handling_a_fall() {
+                rate
+            } else {
+                "0.00 0.00 0.00"
+            };
+            let m = format!(
+                "(GYR (n torso) (rt {gyro}))(ACC (n torso) (a {acc}))(HJ (n llj2) (ax 0.00))"
+            );
+            b.perceive(&parse(m.as_bytes()).unwrap());
+            out.clear();
+            b.act(out);
+        };
+        for _ in 0..40 {
+            perceive(&mut b, "0.00 -9.81 0.30", &mut out);
+        }
+        assert!(b.is_handling_a_fall());
+        for _ in 0..500 {
+            perceive(&mut b, "0.00 0.00 9.81", &mut out);
+            if !b.is_handling_a_fall() {
+                // 0.2 s after the hand-over (whose cycle still feeds the
+                // last turning rate to the walk's feedback, as it should)
+                for _ in 0..10 {
+                    perceive(&mut b, "0.00 0.00 9.81", &mut out);
+                }
+                let v = out
+                    .strip_prefix("(lle2 ")
+                    .and_then(|r| r.split(')').next())
+                    .and_then(|v| v.parse().ok());
+                return v.unwrap_or_else(|| panic!("no hip roll command: {out}"));
+            }
+        }
+        panic!("fall handling never ended");
+    }
+
+    #[test]
+    fn the_walk_does_not_integrate_the_turns_of_a_get_up() {
+        // a rise that rolls the torso at 170 deg/s for its whole length
+        // hands over to the same stand as one that does not turn at all
+        let still = commands_after_a_rise("0.00 0.00 0.00");
+        let turning = commands_after_a_rise("170.00 0.00 0.00");
+        assert!((still - turning).abs() < 0.05, "{still} {turning}");
     }
 
     #[test]

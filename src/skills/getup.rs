@@ -101,6 +101,31 @@ impl Posture {
         }
     }
 
+    /// The same category (upright, falling, lying), with the direction —
+    /// which way it falls, which side it lies on — read from `up_in_torso`
+    /// instead (the rule of [`Posture::classify`]).
+    pub fn directed_by(self, up_in_torso: nalgebra::Vector3<f64>) -> Posture {
+        let up = up_in_torso;
+        if !up.iter().all(|v| v.is_finite()) || up.norm() < 1e-9 {
+            return self;
+        }
+        match self {
+            Posture::Upright => Posture::Upright,
+            Posture::Falling { .. } => Posture::Falling {
+                forward: up.x < 0.0,
+            },
+            _ if up.x.abs() >= up.y.abs() => {
+                if up.x < 0.0 {
+                    Posture::FallenFront
+                } else {
+                    Posture::FallenBack
+                }
+            }
+            _ if up.y < 0.0 => Posture::FallenSide { side: Side::Left },
+            _ => Posture::FallenSide { side: Side::Right },
+        }
+    }
+
     fn is_lying(self) -> bool {
         matches!(
             self,
@@ -125,7 +150,13 @@ pub struct GetUpParams {
     /// Per robot type 0-4: start the face-down rise as soon as the body
     /// lies face down, without waiting to be still. A type whose rise
     /// copes with the bounce gains the wait (type 2: 0.12 s, live), others
-    /// fail more from a rocking start (types 0 and 4, live).
+    /// fail more from a rocking start (types 0 and 4, live). Only when the
+    /// world model's orientation agrees that the front is down
+    /// ([`GetUpInput::up_oriented`]): the low-passed accelerometer reads
+    /// the impact's jolt of a fall onto the back as face down for a few
+    /// cycles (live, type 1, 2026-12-13: the face-down rise then played on
+    /// the back in a third of the trials, 1.1 s lost); otherwise the
+    /// body settles as a type without `front_at_once` does.
     pub front_at_once: [bool; 5],
     /// Attempts (rises and rolls) before pausing.
     pub max_attempts: u32,
@@ -276,6 +307,10 @@ pub enum GetUp {
 pub struct GetUpInput<'a> {
     pub posture: Posture,
     pub body: &'a BodyState,
+    /// World up in the torso frame (x forward, y left, z up) by the world
+    /// model's orientation (gyro integration, `world::body`), for a second
+    /// opinion on which way the body lies; `None` without one.
+    pub up_oriented: Option<nalgebra::Vector3<f64>>,
     pub robot_type: RobotType,
     pub dt: f64,
 }
@@ -353,8 +388,12 @@ impl GetUp {
     ) -> (GetUp, GetUpOutput) {
         let body = input.body;
         let posture = input.posture;
+        let face_down_by_orientation = input
+            .up_oriented
+            .is_none_or(|up| posture.directed_by(up) == Posture::FallenFront);
         let at_once = posture == Posture::FallenFront
-            && params.front_at_once[usize::from(input.robot_type.id())];
+            && params.front_at_once[usize::from(input.robot_type.id())]
+            && face_down_by_orientation;
         let (still_below, settle_time) = if at_once {
             (f64::INFINITY, 0.0)
         } else if posture == Posture::FallenBack {
@@ -594,6 +633,7 @@ mod tests {
         motions: GetUpMotions,
         params: GetUpParams,
         robot_type: RobotType,
+        up_oriented: Option<nalgebra::Vector3<f64>>,
     }
 
     impl Run {
@@ -603,6 +643,7 @@ mod tests {
                 motions: GetUpMotions::builtin().unwrap(),
                 params: params(),
                 robot_type: RobotType::ALL[0],
+                up_oriented: None,
             }
         }
 
@@ -610,6 +651,7 @@ mod tests {
             let input = GetUpInput {
                 posture,
                 body,
+                up_oriented: self.up_oriented,
                 robot_type: self.robot_type,
                 dt: CYCLE,
             };
@@ -731,6 +773,65 @@ mod tests {
         assert_eq!(cycles_to_rise(0, Posture::FallenFront), None);
         // face up it waits as every type does
         assert_eq!(cycles_to_rise(2, Posture::FallenBack), None);
+    }
+
+    #[test]
+    fn at_once_waits_when_the_orientation_says_the_back_is_down() {
+        use nalgebra::Vector3;
+        let mut p = params();
+        p.front_at_once = [false, true, false, false, false];
+        let rocking = body(200f64.to_radians());
+        let first_rise = |up_oriented: Option<Vector3<f64>>| {
+            let mut r = Run::new();
+            r.params = p;
+            r.robot_type = RobotType::ALL[1];
+            r.up_oriented = up_oriented;
+            (1..100).find(|_| {
+                r.step(Posture::FallenFront, &rocking);
+                matches!(r.state, GetUp::Rising { .. })
+            })
+        };
+        // the accelerometer says face down; the orientation agrees or is
+        // not there: at once
+        assert_eq!(first_rise(Some(Vector3::new(-9.8, 0.0, 0.3))), Some(2));
+        assert_eq!(first_rise(None), Some(2));
+        // the orientation says face up: no rise while rocking
+        assert_eq!(first_rise(Some(Vector3::new(9.8, 0.0, 0.3))), None);
+        // ... and once still, the settle of every type
+        let mut r = Run::new();
+        r.params = p;
+        r.robot_type = RobotType::ALL[1];
+        r.up_oriented = Some(Vector3::new(9.8, 0.0, 0.3));
+        r.step(Posture::FallenFront, &rocking);
+        r.settle(Posture::FallenFront, &body(0.0));
+        assert_rising(&r.state, RiseFrom::Front, 1);
+    }
+
+    #[test]
+    fn the_direction_of_a_posture_can_come_from_another_vertical() {
+        use nalgebra::Vector3;
+        let p = params();
+        // the jolted accelerometer says face down ...
+        let acc = Posture::classify(Vector3::new(-9.0, 0.0, 1.0), &p);
+        assert_eq!(acc, Posture::FallenFront);
+        // ... the orientation knows the back is down: still lying, face up
+        let face_up = Vector3::new(9.8, 0.2, 0.3);
+        assert_eq!(acc.directed_by(face_up), Posture::FallenBack);
+        assert_eq!(
+            acc.directed_by(Vector3::new(0.1, 9.8, 0.0)),
+            Posture::FallenSide { side: Side::Right }
+        );
+        assert_eq!(
+            Posture::Falling { forward: true }.directed_by(face_up),
+            Posture::Falling { forward: false }
+        );
+        // the category stays the first one's
+        assert_eq!(Posture::Upright.directed_by(face_up), Posture::Upright);
+        let falling = Posture::Falling { forward: true };
+        assert_eq!(falling.directed_by(Vector3::new(-0.5, 0.0, 0.5)), falling);
+        // a useless vertical changes nothing
+        assert_eq!(acc.directed_by(Vector3::zeros()), acc);
+        assert_eq!(acc.directed_by(Vector3::new(f64::NAN, 0.0, 0.0)), acc);
     }
 
     #[test]
