@@ -303,7 +303,7 @@ def main():
             ok = "".join(("v" if len(r) > 6 and r[6] > 0.0 else "")
                          + ("1" if r and r[0] == 1.0 else "0") for r in rows)
             print(n, round(f, 3), ok, [round(r[1], 2) if r[0] == 1.0 else None for r in rows],
-                  file=log, flush=True)
+                  [round(v, 3) for v in p], file=log, flush=True)
             if f < fb:
                 fb = f
                 json.dump({"p": p, "f": f, "rows": rows}, open(best_path, "w"))
