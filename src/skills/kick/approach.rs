@@ -29,6 +29,18 @@ pub struct Tolerances {
     /// the IK kick, whose foot path aims): the approach faces the wanted
     /// direction less this, with the ball's place in the robot's frame.
     pub kick_angle: f64,
+    /// The precise placement: the approach aims the ball at the wanted
+    /// place moved `place_dx` farther and `place_dy` outward (m), and
+    /// enters the kick pose only within `place_x` / `place_y` of that
+    /// place (the box still applies; the hold box widens these too, see
+    /// [`Tolerances::widened`]). Live, entering at the box's edge left type
+    /// 4's 45 deg kicks 1-2.3 cm inward and 3-29 deg off, while its
+    /// straight kicks (coming in from behind and coasting) start with the
+    /// ball about 1 cm nearer and 0.6 cm outward of the wanted place.
+    pub place_x: f64,
+    pub place_y: f64,
+    pub place_dx: f64,
+    pub place_dy: f64,
 }
 
 impl Tolerances {
@@ -43,6 +55,10 @@ impl Tolerances {
             kick_ang_error: p.kick_ang_error_deg.to_radians(),
             kick_ang_region_error: p.kick_ang_region_error_deg.to_radians(),
             kick_angle: 0.0,
+            place_x: p.place_x_error,
+            place_y: p.place_y_error,
+            place_dx: 0.0,
+            place_dy: 0.0,
         }
     }
 
@@ -60,6 +76,10 @@ impl Tolerances {
             kick_ang_error: (self.kick_ang_error + d[6].to_radians()).max(0.0),
             kick_ang_region_error: (self.kick_ang_region_error + d[7].to_radians()).max(0.0),
             kick_angle: self.kick_angle,
+            place_x: self.place_x,
+            place_y: self.place_y,
+            place_dx: self.place_dx,
+            place_dy: self.place_dy,
         }
     }
 }
@@ -78,6 +98,8 @@ impl Tolerances {
             max_y: self.max_y + margin,
             kick_ang_error: self.kick_ang_error + angle,
             kick_ang_region_error: self.kick_ang_region_error + angle,
+            place_x: self.place_x + margin,
+            place_y: self.place_y + margin,
             ..self
         }
     }
@@ -159,17 +181,20 @@ pub fn approach_with_side(
     let turn_needed = direction - kick_dir - sign * tol.kick_angle;
     let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
     let mut q = p.clone();
-    q.dist_to_ball = tol.dist_to_ball;
-    q.rel_desired_pos_y = tol.rel_desired_pos_y;
+    q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
+    q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
     let to_torso = Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
     let wanted = wanted_ball(&q, stance, sign, d) - to_torso;
     // the ball relative to the kicking foot's contact point, kick frame
     let contact = Vector2::new(0.0, sign * stance.foot_separation) + contact_offset(d) - to_torso;
     let rel = Rotation2::new(-kick_dir) * (ball - contact);
+    let lateral = rel.y - tol.rel_desired_pos_y * sign;
     let in_box = rel.x >= tol.min_x
         && rel.x <= tol.max_x
-        && rel.y - tol.rel_desired_pos_y * sign >= tol.min_y
-        && rel.y - tol.rel_desired_pos_y * sign <= tol.max_y;
+        && lateral >= tol.min_y
+        && lateral <= tol.max_y
+        && (rel.x - tol.dist_to_ball - tol.place_dx).abs() <= tol.place_x
+        && (lateral - tol.place_dy * sign).abs() <= tol.place_y;
     let angle_ok = turn_needed.abs() <= tol.kick_ang_error
         || (direction.abs() - region).abs() <= tol.kick_ang_region_error
             && turn_needed.abs() <= tol.kick_ang_region_error;
@@ -182,9 +207,13 @@ pub fn approach_with_side(
             ),
         };
     }
-    // where the torso must go: rotating about the ball by the turn still
-    // needed puts the ball at `wanted` once the turn is done
-    let target = ball - Rotation2::new(turn_needed) * wanted;
+    // the kick pose: rotating about the ball by the turn still needed puts
+    // the ball at `wanted` once the turn is done; the torso aims at it, or
+    // at a point behind it on its line while outside the funnel
+    let turned = Rotation2::new(turn_needed);
+    let pose = ball - turned * wanted;
+    let back = placement_back(p, tol, pose, turn_needed);
+    let target = pose - turned * Vector2::new(back, 0.0);
     let err = target;
     let far = err.norm() > 0.25;
     let gain = p.approach_gain;
@@ -207,10 +236,60 @@ pub fn approach_with_side(
     let max_turn = p.approach_turn_deg.to_radians();
     let turn = (gain * 1.5 * heading).clamp(-max_turn, max_turn);
     ApproachStep::Walk(WalkCommand {
-        forward: fwd,
+        forward: unbiased_forward(p, fwd),
         left: left * 0.7,
         turn,
     })
+}
+
+/// The forward command that makes the walk go `forward` m/s near the ball:
+/// less `approach_forward_bias`, faded out toward `approach_speed`. Live
+/// (2026-12-13, the session-4 walk), small forward commands near the ball
+/// crept forward at about 0.06 m/s (the walk's `forward_trim` cancels a
+/// backward drift of straight walking that stepping in place and turning
+/// lack): a command of -0.02 m/s took the robot 5 cm forward into the ball
+/// in 0.9 s, and the proportional approach settled about bias / gain = 4
+/// cm past its pose, pushing the ball in most 90 deg kicks.
+pub fn unbiased_forward(p: &KickParameters, forward: f64) -> f64 {
+    let fade = if p.approach_speed > 0.0 {
+        (1.0 - forward.abs() / p.approach_speed).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    forward - p.approach_forward_bias * fade
+}
+
+/// How far behind the kick pose `pose` (the torso's place in the current
+/// torso frame, facing `turn_needed` rad off the current heading) the
+/// approach aims, m, along the pose's line: 0 while the torso is inside
+/// the funnel (sideways off the line by at most `place_y_error` +
+/// `place_slope` x its distance behind the pose), else the distance
+/// behind the pose at which the funnel admits its sideways offset (and
+/// its turn still needed beyond `kick_ang_error`), at most
+/// `place_max_back`. A straight line to the pose from inside the funnel
+/// stays inside it, so the last steps come in along the kick's line and
+/// the sideways corrections happen at a distance. Live (session 4), the
+/// approach aimed at the pose from anywhere: type 3 at 45 deg walked
+/// sideways with the ball between its feet and pushed it (0.66 m median
+/// travel); the thesis's §4.4 tolerances say where to end, not how to come
+/// in.
+pub fn placement_back(
+    p: &KickParameters,
+    tol: &Tolerances,
+    pose: Vector2<f64>,
+    turn_needed: f64,
+) -> f64 {
+    // the robot (this frame's origin) seen from the kick pose
+    let at = Rotation2::new(-turn_needed) * -pose;
+    let behind = -at.x;
+    let sideways = (at.y.abs() - p.place_y_error) / p.place_slope;
+    let turn = (turn_needed.abs() - tol.kick_ang_error) * p.place_turn_back;
+    let need = sideways.max(turn).clamp(0.0, p.place_max_back);
+    if behind >= need {
+        0.0
+    } else {
+        need
+    }
 }
 
 /// A wide turn near the ball: walk around it on a circle of
@@ -230,7 +309,7 @@ fn orbit(p: &KickParameters, ball: Vector2<f64>, turn_needed: f64) -> ApproachSt
     let max_turn = p.approach_turn_deg.to_radians();
     let turn = (p.approach_gain * 1.5 * ball.y.atan2(ball.x)).clamp(-max_turn, max_turn);
     ApproachStep::Walk(WalkCommand {
-        forward: v.x,
+        forward: unbiased_forward(p, v.x),
         left: v.y,
         turn,
     })
@@ -242,10 +321,13 @@ mod tests {
     use crate::protocol::RobotType;
     use crate::skills::kick::parameters::KickParameterSet;
 
+    /// Type 0's parameters without the walk's forward bias (the geometry
+    /// tests; the bias has its own test).
     fn setup() -> (KickParameters, Tolerances, Stance) {
-        let p = KickParameterSet::builtin()
+        let mut p = KickParameterSet::builtin()
             .for_type(RobotType::ALL[0])
             .clone();
+        p.approach_forward_bias = 0.0;
         let t = Tolerances::from_parameters(&p);
         let s = Stance {
             foot_separation: 0.1,
@@ -371,6 +453,11 @@ mod tests {
     #[test]
     fn the_hold_box_keeps_a_swaying_ball_in_the_pose() {
         let (p, t, s) = setup();
+        // the box alone (the behaviour's first approach)
+        let t = Tolerances {
+            place_x: f64::INFINITY,
+            ..t
+        };
         let wanted = wanted_ball(&p, &s, 1.0, Vector2::new(1.0, 0.0))
             - Vector2::new(s.torso_x, s.foot_separation * 0.5);
         let out = wanted + Vector2::new(t.max_x - t.dist_to_ball + 0.01, 0.0);
@@ -386,6 +473,112 @@ mod tests {
                 ..
             }
         ));
+    }
+
+    /// The ball at the kick's distance but between the feet (the type-3
+    /// trace at 45 deg: ~6 cm inward of the kicking foot's line, the turn
+    /// done): the robot backs off while it steps sideways instead of
+    /// walking across the ball; from further back, inside the funnel, it
+    /// walks in.
+    #[test]
+    fn a_ball_between_the_feet_is_placed_from_behind() {
+        let (p, t, s) = setup();
+        let a = 0.6;
+        let t = Tolerances { kick_angle: a, ..t };
+        let wanted = wanted_ball(&p, &s, 1.0, Vector2::new(1.0, 0.0))
+            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        let ApproachStep::Walk(c) = approach(&p, &t, &s, wanted + Vector2::new(0.0, -0.06), a)
+        else {
+            panic!("kicked a ball 6 cm off the foot's line")
+        };
+        assert!(c.forward < -0.02 && c.left < -0.02, "{c:?}");
+        let ApproachStep::Walk(c) = approach(&p, &t, &s, wanted + Vector2::new(0.3, -0.06), a)
+        else {
+            panic!("kicked a ball 30 cm away")
+        };
+        assert!(c.forward > 0.1 && c.left < 0.0, "{c:?}");
+    }
+
+    /// The funnel: no back-off inside it, back-off growing with the
+    /// sideways offset and the turn still needed outside it, capped.
+    #[test]
+    fn the_funnel_backs_off_only_outside_it() {
+        let (p, t, _) = setup();
+        // the robot `behind` m behind the pose and `side` m to its left
+        let back = |behind: f64, side: f64, turn: f64| {
+            let pose = Rotation2::new(turn) * Vector2::new(behind, -side);
+            placement_back(&p, &t, pose, turn)
+        };
+        let edge = p.place_y_error + p.place_slope * 0.1;
+        assert_eq!(back(0.1, edge - 0.005, 0.0), 0.0);
+        assert_eq!(back(0.1, -(edge - 0.005), 0.0), 0.0);
+        let b = back(0.1, edge + 0.01, 0.0);
+        assert!((b - (0.1 + 0.01 / p.place_slope)).abs() < 1e-9, "{b}");
+        assert_eq!(back(0.0, 1.0, 0.0), p.place_max_back);
+        // on the line, a turn within the angle error needs no back-off, a
+        // wider one does
+        assert_eq!(back(0.0, 0.0, 0.5 * t.kick_ang_error), 0.0);
+        assert!(back(0.0, 0.0, t.kick_ang_error + 0.3) > 0.0);
+    }
+
+    /// Inside the box but off the wanted lateral place by more than
+    /// `place_y`: no kick yet; once in the pose (the hold box) it kicks.
+    #[test]
+    fn entering_the_pose_wants_the_precise_lateral_place() {
+        let (p, t, s) = setup();
+        let t = Tolerances {
+            place_x: 0.008,
+            ..t
+        };
+        let wanted = wanted_ball(&p, &s, 1.0, Vector2::new(1.0, 0.0))
+            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        let off = wanted + Vector2::new(0.0, t.place_y + 0.005);
+        assert!(t.place_y + 0.005 < t.max_y);
+        assert!(matches!(
+            approach(&p, &t, &s, off, 0.0),
+            ApproachStep::Walk(_)
+        ));
+        let near = wanted - Vector2::new(t.place_x + 0.003, 0.0);
+        assert!(t.place_x + 0.003 < t.dist_to_ball - t.min_x);
+        assert!(matches!(
+            approach(&p, &t, &s, near, 0.0),
+            ApproachStep::Walk(_)
+        ));
+        // the place moved by the offsets is the pose
+        let moved = Tolerances {
+            place_dx: -0.01,
+            place_dy: 0.006,
+            ..t
+        };
+        assert!(matches!(
+            approach(&p, &moved, &s, wanted + Vector2::new(-0.01, 0.006), 0.0),
+            ApproachStep::Kick { .. }
+        ));
+        assert!(matches!(
+            approach(&p, &moved, &s, off, 0.0),
+            ApproachStep::Walk(_)
+        ));
+        let hold = t.widened(0.02, 0.05);
+        assert!(matches!(
+            approach(&p, &hold, &s, off, 0.0),
+            ApproachStep::Kick { .. }
+        ));
+    }
+
+    /// The forward bias: full at a standstill, none at the approach's top
+    /// speed, so a small backward wish stays backward.
+    #[test]
+    fn small_forward_commands_are_unbiased() {
+        let (mut p, _, _) = setup();
+        p.approach_forward_bias = 0.06;
+        assert!((unbiased_forward(&p, 0.0) + 0.06).abs() < 1e-12);
+        assert!((unbiased_forward(&p, p.approach_speed) - p.approach_speed).abs() < 1e-12);
+        assert!(unbiased_forward(&p, -0.02) < -0.07);
+        let mid = unbiased_forward(&p, 0.5 * p.approach_speed);
+        assert!(
+            (mid - (0.5 * p.approach_speed - 0.03)).abs() < 1e-12,
+            "{mid}"
+        );
     }
 
     #[test]

@@ -96,6 +96,11 @@ pub struct KickBehaviour {
     side: Option<Side>,
     /// The last approach step was the kick pose: the hold box applies.
     in_pose: bool,
+    /// Settled kick poses whose ball lay outside the precise place
+    /// (`place_x_error`) since the last kick: from the first, entering the
+    /// pose wants the precise place too; from `place_retries` on, the hold
+    /// box suffices again (no endless re-placing).
+    misplaced: u32,
 }
 
 impl KickBehaviour {
@@ -111,6 +116,7 @@ impl KickBehaviour {
             standing_since: None,
             side: None,
             in_pose: false,
+            misplaced: 0,
         }
     }
 
@@ -243,6 +249,7 @@ impl KickBehaviour {
                     self.state = State::Approach;
                     self.side = None;
                     self.in_pose = false;
+                    self.misplaced = 0;
                 }
                 (stand(walk), None)
             }
@@ -274,6 +281,16 @@ impl KickBehaviour {
                     self.tolerances
                 };
                 let p = self.skill.parameters();
+                // the precise place, checked once settled
+                let precise = tolerances;
+                if self.misplaced == 0 {
+                    // the first approach aims at the wanted place and
+                    // enters at the box: coming in from behind, the walk
+                    // coasts about 4 cm on into the precise place (live,
+                    // straight kicks of types 0-4)
+                    tolerances.place_x = f64::INFINITY;
+                    tolerances.place_dx = 0.0;
+                }
                 if self.in_pose {
                     // the hold box (Tolerances::widened)
                     tolerances = tolerances.widened(p.hold_margin, p.hold_angle_deg.to_radians());
@@ -284,6 +301,7 @@ impl KickBehaviour {
                     approach_with_side(p, &tolerances, self.skill.stance(), ball, relative, hint);
                 self.in_pose = matches!(step, ApproachStep::Kick { .. });
                 tracing::debug!(
+                    time = now,
                     ball_x = ball.x,
                     ball_y = ball.y,
                     relative,
@@ -301,7 +319,30 @@ impl KickBehaviour {
                         let fresh = world.ball.time_since_seen(now).is_some_and(|a| a <= 0.1);
                         let settle = self.skill.parameters().settle_time;
                         let settled = self.standing_since.is_some_and(|s| now - s >= settle);
-                        if settled && fresh {
+                        let p = self.skill.parameters();
+                        let placed = self.misplaced >= p.place_retries
+                            || matches!(
+                                approach_with_side(
+                                    p,
+                                    &precise,
+                                    self.skill.stance(),
+                                    ball,
+                                    relative,
+                                    Some(side)
+                                ),
+                                ApproachStep::Kick { .. }
+                            );
+                        if settled && fresh && !placed {
+                            tracing::info!(
+                                time = now,
+                                ball_x = ball.x,
+                                ball_y = ball.y,
+                                "kick pose settled off the precise place: placing again"
+                            );
+                            self.misplaced += 1;
+                            self.in_pose = false;
+                        }
+                        if settled && fresh && placed {
                             tracing::info!(
                                 time = now,
                                 ?side,
@@ -351,6 +392,8 @@ fn long_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
         min_y: -p.long_max_y_error,
         max_y: p.long_max_y_error,
         kick_angle: p.long_kick_angle_deg.to_radians(),
+        place_dx: p.place_dx,
+        place_dy: p.place_dy,
         ..base
     }
     .with_deltas(deltas)

@@ -79,10 +79,35 @@ pub struct KickParameters {
     pub approach_speed: f64,
     pub approach_turn_deg: f64,
     pub approach_gain: f64,
+    /// Taken off the approach's forward command near a standstill (faded
+    /// out toward `approach_speed`), m/s: the walk creeps forward there.
+    pub approach_forward_bias: f64,
     /// Turns wider than this near the ball walk around it, deg, on a
     /// circle of this radius (torso centre to ball), m.
     pub orbit_above_deg: f64,
     pub orbit_radius: f64,
+    /// The final placement's funnel (thesis §4.4's tolerances reached
+    /// without touching the ball): the torso may be off the kick pose's
+    /// line sideways by `place_y_error` plus `place_slope` per metre it is
+    /// still behind the pose; further off, it backs off along the line
+    /// first (also by `place_turn_back` m per rad of turn still needed
+    /// beyond `kick_ang_error_deg`), at most `place_max_back` m, and comes
+    /// in straight. The keyframe kick's approach aims the ball `place_dx`
+    /// farther and `place_dy` outward of its wanted place (m) and enters
+    /// the kick pose only within `place_x_error` / `place_y_error` of that
+    /// place (the hold box widens them by `hold_margin`).
+    pub place_slope: f64,
+    pub place_x_error: f64,
+    pub place_y_error: f64,
+    pub place_dx: f64,
+    pub place_dy: f64,
+    /// The kick starts only once the settled pose has the ball within
+    /// `place_x_error` of its place (entering, the box suffices: the walk
+    /// coasts into it); after this many settled poses off it, the hold box
+    /// suffices.
+    pub place_retries: u32,
+    pub place_turn_back: f64,
+    pub place_max_back: f64,
     /// A straight kick keeps the foot it approached with until the ball
     /// lies this far on the other side of the torso's centre line, m.
     pub side_hysteresis: f64,
@@ -290,12 +315,22 @@ impl KickParameters {
             self.approach_turn_deg,
             self.approach_gain,
             self.orbit_above_deg,
+            self.place_dx,
+            self.place_dy,
         ];
         if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
             return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
         }
+        if !(self.place_slope.is_finite() && (0.05..=10.0).contains(&self.place_slope)) {
+            return Err("place_slope: must be in [0.05, 10] (m sideways per m behind)".to_owned());
+        }
         for (name, v, hi) in [
             ("side_hysteresis", self.side_hysteresis, 0.2),
+            ("place_x_error", self.place_x_error, 0.1),
+            ("approach_forward_bias", self.approach_forward_bias, 0.2),
+            ("place_y_error", self.place_y_error, 0.1),
+            ("place_turn_back", self.place_turn_back, 1.0),
+            ("place_max_back", self.place_max_back, 1.0),
             ("long_max_y_error", self.long_max_y_error, 0.1),
             ("hold_margin", self.hold_margin, 0.1),
             ("hold_angle_deg", self.hold_angle_deg, 20.0),
