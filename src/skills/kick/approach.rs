@@ -5,6 +5,15 @@
 //! The kick's own foot path serves directions within `max_kick_angle_deg`
 //! of the robot's heading (plus the angle region error); the approach turns
 //! the robot for the rest, circling the ball.
+//!
+//! How it comes in (session 5, docs/BENCHMARKS.md "Angled kicks"): the
+//! last metres follow a funnel along the kick pose's line
+//! ([`placement_back`]), so sideways corrections happen at a distance and
+//! the last steps come straight in; the pose is entered only with the ball
+//! within `place_y_error` of its lateral place; the walk's forward creep at
+//! small commands is taken off ([`unbiased_forward`]); and the behaviour
+//! checks the settled ball against the precise place before the keyframe
+//! kick starts (`place_x_error`, `place_retries`).
 
 use nalgebra::{Rotation2, Vector2};
 
@@ -33,7 +42,8 @@ pub struct Tolerances {
     /// place moved `place_dx` farther and `place_dy` outward (m), and
     /// enters the kick pose only within `place_x` / `place_y` of that
     /// place (the box still applies; the hold box widens these too, see
-    /// [`Tolerances::widened`]). Live, entering at the box's edge left type
+    /// [`Tolerances::widened`]; the behaviour enters by the box in x on
+    /// its first approach and checks `place_x` once settled). Live, entering at the box's edge left type
     /// 4's 45 deg kicks 1-2.3 cm inward and 3-29 deg off, while its
     /// straight kicks (coming in from behind and coasting) start with the
     /// ball about 1 cm nearer and 0.6 cm outward of the wanted place.

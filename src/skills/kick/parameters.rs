@@ -92,10 +92,11 @@ pub struct KickParameters {
     /// still behind the pose; further off, it backs off along the line
     /// first (also by `place_turn_back` m per rad of turn still needed
     /// beyond `kick_ang_error_deg`), at most `place_max_back` m, and comes
-    /// in straight. The keyframe kick's approach aims the ball `place_dx`
-    /// farther and `place_dy` outward of its wanted place (m) and enters
-    /// the kick pose only within `place_x_error` / `place_y_error` of that
-    /// place (the hold box widens them by `hold_margin`).
+    /// in straight. The pose is entered only with the ball within
+    /// `place_y_error` of its lateral place moved `place_dy` outward; the
+    /// keyframe kick's settled ball must lie within `place_x_error` of its
+    /// place moved `place_dx` farther, else the approach places again,
+    /// aiming there (m; the hold box widens them by `hold_margin`).
     pub place_slope: f64,
     pub place_x_error: f64,
     pub place_y_error: f64,
