@@ -52,7 +52,7 @@ def with_type_values(text, robot_type, values):
     return text[:m.end()] + "\n" + "\n".join(lines) + block + text[end:]
 
 
-def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
+def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="chamber"):
     """A data folder for genome x; with `base` (the type-0 genome), x is
     robot_type's override: frame overrides and a [type.N] ball place."""
     os.makedirs(f"{folder}/motions", exist_ok=True)
@@ -64,12 +64,12 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
         for f in os.listdir(f"{root}/{sub}"):
             if f != own and not os.path.exists(f"{folder}/{sub}/{f}"):
                 os.symlink(f"{root}/{sub}/{f}", f"{folder}/{sub}/{f}")
-    n = len(gen.NAMES)
+    n = len(gen.KINDS[kind][0])
     with open(f"{folder}/motions/kick_long.toml", "w") as fh:
         if base is None:
-            fh.write(gen.toml(x[:n]))
+            fh.write(gen.toml(x[:n], kind=kind))
         else:
-            fh.write(gen.toml(base[:n], "", {robot_type: x[:n]}))
+            fh.write(gen.toml(base[:n], None, {robot_type: x[:n]}, kind=kind))
     text = kick_toml if kick_toml is not None else open(f"{root}/params/kick.toml").read()
     ball = [min(max(v, lo), hi) for v, lo, hi in zip(x[n:], BALL_LO, BALL_HI)]
     if base is None:
@@ -82,7 +82,7 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None):
 
 
 def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, dir_weight=0.1,
-          launch_gain=0.0):
+          launch_gain=0.0, use_median=False):
     rows = report["rows"]
     launch = [r["values"][7] for r in rows if len(r["values"]) > 7]
     travel = [r["values"][0] for r in rows]
@@ -91,14 +91,18 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     d = report["settings"].get("median_abs_dir_err_deg") or 30.0
     n = max(len(travel), 1)
     mean = sum(travel) / n
-    f = mean + height_gain * sum(height) / n - fall_penalty * falls / max(trials, 1) - dir_weight * d
+    # the median travel: one lucky or mis-hit kick of 4 moves it less
+    typical = sorted(travel)[n // 2] if travel and use_median else mean
+    if travel and use_median and n % 2 == 0:
+        typical = (sorted(travel)[n // 2 - 1] + sorted(travel)[n // 2]) / 2
+    f = typical + height_gain * sum(height) / n - fall_penalty * falls / max(trials, 1) - dir_weight * d
     f += launch_gain * sum(launch) / max(len(launch), 1)
     return f, mean, falls, max(height, default=0.0)
 
 
 def run(nao3d, args, folder, x, base):
     """`nao3d bench kick --json` on a data folder for genome x: its stdout."""
-    make_data(args.root, folder, x, base, args.type, args.kick_toml)
+    make_data(args.root, folder, x, base, args.type, args.kick_toml, args.kind)
     cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
            "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
@@ -129,14 +133,22 @@ def main():
                         "own speed, less noisy than the travel)")
     a.add_argument("--dir-weight", type=float, default=0.1,
                    help="score lost per degree of median direction error")
+    a.add_argument("--kind", default="chamber", choices=sorted(gen.KINDS),
+                   help="the motion's genome (kick_long_gen.KINDS)")
+    a.add_argument("--median", action="store_true",
+                   help="score the median travel, not the mean")
+    a.add_argument("--reeval", action="store_true",
+                   help="re-measure the incumbent every generation; its score is the mean of "
+                        "all its measures (a lucky first measure does not stay best)")
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
     # the run's params/kick.toml, read once: edits to the worktree's file
     # during a run must not change (or break) its evaluations
     args.kick_toml = open(f"{args.root}/params/kick.toml").read()
     os.makedirs(args.out, exist_ok=True)
-    lo, hi = gen.LO + BALL_LO, gen.HI + BALL_HI
-    x0 = json.loads(open(args.start).read()) if args.start else gen.X0 + BALL_X0
+    knames, kx0, klo, khi = gen.KINDS[args.kind][:4]
+    lo, hi = klo + BALL_LO, khi + BALL_HI
+    x0 = json.loads(open(args.start).read()) if args.start else kx0 + BALL_X0
     base = json.loads(open(args.base).read()) if args.base else None
     if args.eval:
         x = json.loads(open(args.eval).read())
@@ -145,11 +157,12 @@ def main():
         for r in report["rows"]:
             print(" ".join(f"{c}={v:.3f}" if isinstance(v, float) else f"{c}={v}"
                            for c, v in zip(report["columns"], r["values"])))
-        print("score %.3f mean %.3f falls %d max_z %.3f" % score(report, args.trials, args.height_gain, args.fall_penalty,
-                                          args.dir_weight, args.launch_gain))
+        print("score %.3f mean %.3f falls %d max_z %.3f" % score(
+            report, args.trials, args.height_gain, args.fall_penalty, args.dir_weight,
+            args.launch_gain, args.median))
         return
     # search in [0, 1] per free coordinate
-    names = gen.NAMES + BALL
+    names = knames + BALL
     free = [names.index(n) for n in args.free.split(",")] if args.free else list(range(len(names)))
     to_u = lambda x: [(x[i] - lo[i]) / (hi[i] - lo[i]) for i in free]
 
@@ -161,37 +174,50 @@ def main():
     es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma,
                                   {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9})
     best = (-1e9, None)
+    best_scores = []
     failures = 0
     log = open(f"{args.out}/log.jsonl", "a")
+
+    def evaluate(x, folder):
+        nonlocal failures
+        try:
+            out = run(nao3d, args, folder, x, base)
+            r = score(json.loads(out.strip().splitlines()[-1]), args.trials, args.height_gain,
+                      args.fall_penalty, args.dir_weight, args.launch_gain, args.median)
+        except Exception as e:  # a failed run scores as the worst
+            print("failed:", e, file=sys.stderr)
+            failures += 1
+            if failures >= 5:
+                sys.exit("5 failed evaluations in a row: stopping")
+            return -10.0, 0.0, args.trials, 0.0
+        failures = 0
+        return r
+
     for g in range(args.generations):
+        if args.reeval and best[1] is not None:
+            f, mean, falls, z = evaluate(best[1], f"{args.out}/best")
+            best_scores.append(f)
+            best = (sum(best_scores) / len(best_scores), best[1])
+            log.write(json.dumps(dict(gen=g, k="best", f=f, avg=best[0], mean=mean, falls=falls,
+                                      z=z, x=best[1])) + "\n")
         us = es.ask()
         fs = []
         for k, u in enumerate(us):
             x = to_x(u)
-            try:
-                out = run(nao3d, args, f"{args.out}/s{k}", x, base)
-                f, mean, falls, z = score(json.loads(out.strip().splitlines()[-1]), args.trials,
-                                          args.height_gain, args.fall_penalty,
-                                          args.dir_weight, args.launch_gain)
-            except Exception as e:  # a failed run scores as the worst
-                print("failed:", e, file=sys.stderr)
-                f, mean, falls, z = -10.0, 0.0, args.trials, 0.0
-                failures += 1
-                if failures >= 5:
-                    sys.exit("5 failed evaluations in a row: stopping")
-            else:
-                failures = 0
+            f, mean, falls, z = evaluate(x, f"{args.out}/s{k}")
             fs.append(-f)
             log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, z=z, x=x)) + "\n")
             log.flush()
             if f > best[0]:
                 best = (f, x)
+                best_scores = [f]
                 open(f"{args.out}/best.json", "w").write(json.dumps(x))
         es.tell(us, fs)
         # the distribution's mean: a noisy score's best sample is partly
         # luck, the mean is what a re-measure should confirm
         open(f"{args.out}/mean.json", "w").write(json.dumps(to_x(es.result.xfavorite)))
-        print(f"gen {g}: best {-min(fs):.3f} overall {best[0]:.3f}", flush=True)
+        print(f"gen {g}: best {-min(fs):.3f} incumbent {best[0]:.3f} ({len(best_scores)} measures)",
+              flush=True)
 
 
 if __name__ == "__main__":

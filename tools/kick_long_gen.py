@@ -89,6 +89,72 @@ def frames_of(x):
     return frames
 
 
+# The whip kick (session 5): a backswing instead of the chamber, and the
+# whole body adding its rotation to the kicking leg's at the strike. Ideas
+# after magmaOffenburg's Kick11m (its phase structure only; the values are
+# this project's own, from its own search): the kicking thigh swings back
+# with the knee folded (a long path, so hip and knee reach their speed cap
+# before contact), the support hip yaw-pitch winds the pelvis up and
+# unwinds it into the strike, and the support hip extends during the strike
+# (the pelvis rotates back, which adds its angular speed to the swinging
+# leg's: the foot's speed is the sum of the chain's joint speeds times their
+# levers, each capped at 6.14 rad/s).
+NAMES_WHIP = ["shift_roll", "shift_dur", "sup_hip", "sup_knee",
+              "wu_hip", "wu_knee", "wu_ankle", "wu_dur", "wu_sup_hip", "wu_sup_knee", "wu_lean",
+              "wu_roll", "wu_twist",
+              "st_hip", "st_knee", "st_ankle", "st_yaw", "st_dur", "st_sup_hip", "st_sup_knee",
+              "st_lean", "st_twist",
+              "arm", "follow_dur", "recover_dur", "back_dur", "rec_lean"]
+X0_WHIP = [10.0, 0.25, 25.0, -57.0,
+           -15.0, -110.0, 40.0, 0.30, 25.0, -50.0, 8.0, 1.0, -10.0,
+           85.0, -10.0, -15.0, -15.0, 0.10, 0.0, -35.0, -5.0, 0.0,
+           20.0, 0.20, 0.80, 0.40, 10.0]
+LO_WHIP = [6, 0.15, 0, -90,
+           -25, -130, -40, 0.12, -10, -110, -10, -6, -45,
+           20, -60, -45, -60, 0.03, -25, -90, -20, -45,
+           0, 0.05, 0.3, 0.2, -10]
+HI_WHIP = [22, 0.8, 50, -10,
+           70, -40, 70, 0.6, 60, -5, 40, 8, 0,
+           100, 0, 70, 0, 0.3, 60, 0, 40, 0,
+           90, 0.5, 1.2, 1.2, 30]
+
+
+def frames_of_whip(x):
+    """The whip kick's frames for genome x (see NAMES_WHIP): shift,
+    windup (the backswing), strike, follow, recover, shift_back."""
+    p = dict(zip(NAMES_WHIP, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_WHIP, HI_WHIP)]))
+    r = p["shift_roll"]
+    k = r - 7.0
+    sh, sk = p["sup_hip"], p["sup_knee"]
+    sa = clamp(-(sh + sk), -45, 70)
+    frames = [("shift", p["shift_dur"], True, dict(
+        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
+    wu_sa = clamp(p["wu_lean"] - p["wu_sup_hip"] - p["wu_sup_knee"], -45, 70)
+    rr = clamp(r + p["wu_roll"], -20, 24)
+    frames.append(("windup", p["wu_dur"], True, dict(
+        left_hip_pitch=p["wu_hip"], left_knee_pitch=p["wu_knee"], left_ankle_pitch=p["wu_ankle"],
+        right_hip_pitch=p["wu_sup_hip"], right_knee_pitch=p["wu_sup_knee"], right_ankle_pitch=wu_sa,
+        right_hip_roll=rr, right_ankle_roll=-rr, right_hip_yaw_pitch=p["wu_twist"],
+        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))))
+    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
+    frames.append(("strike", p["st_dur"], True, dict(
+        left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
+        left_hip_yaw_pitch=p["st_yaw"], right_hip_yaw_pitch=p["st_twist"],
+        right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
+        right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"])))
+    frames.append(("follow", p["follow_dur"], True, dict()))
+    frames.append(("recover", p["recover_dur"], True, dict(
+        hip_pitch=clamp(sh + p["rec_lean"], -25, 100), knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
+        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+        shoulder_pitch=-90)))
+    frames.append(("shift_back", p["back_dur"], True, dict(
+        left_hip_roll=-STAND["roll"], right_hip_roll=STAND["roll"],
+        left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
+        hip_pitch=STAND["hip"], knee_pitch=STAND["knee"], ankle_pitch=STAND["ankle"])))
+    return frames
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -106,11 +172,37 @@ HEADER = """\
 """
 
 
-def toml(x, header=HEADER, overrides=None):
+HEADER_WHIP = """\
+# The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
+# foot, played mirrored for the right. Degrees; format in skills::keyframe.
+# The whip kick: shift the weight onto the right foot, windup (the kicking
+# thigh swings back with the knee folded while the support hip yaw-pitch
+# winds the pelvis up), strike (kicking hip, knee and ankle at full speed
+# while the support hip extends and the pelvis unwinds, so the body's
+# rotation adds to the leg's), follow, recover, back to the walk's stand.
+# Written by tools/kick_long_gen.py (--kind whip) from a genome that
+# tools/cma_kick.py (CMA-ES, scored by `nao3d bench kick --json`) tuned;
+# the ball place of the approach is long_dist_to_ball /
+# long_rel_desired_pos_y in params/kick.toml.
+# Live figures: docs/BENCHMARKS.md, "Kicks (issue 7)", "Long kick".
+# The frame named "strike" sets the power: passes stretch it
+# (keyframe_pass_table in params/kick.toml).
+"""
+
+# kind -> (gene names, start genome, lower and upper bounds, frames, header)
+KINDS = {
+    "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
+    "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
+}
+
+
+def toml(x, header=None, overrides=None, kind="chamber"):
     """The motion file for genome x, with per-type genomes as overrides."""
     f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
-    frames = frames_of(x)
-    per_type = {t: frames_of(xt) for t, xt in (overrides or {}).items()}
+    frames_fn = KINDS[kind][4]
+    header = KINDS[kind][5] if header is None else header
+    frames = frames_fn(x)
+    per_type = {t: frames_fn(xt) for t, xt in (overrides or {}).items()}
     out = [header.rstrip("\n"), 'name = "kick_long"',
            'description = "long keyframe kick with the left foot (mirrored for the right)"',
            'interpolation = "smooth"', ""]
@@ -131,5 +223,11 @@ def toml(x, header=HEADER, overrides=None):
 
 
 if __name__ == "__main__":
-    x = json.loads(sys.argv[1]) if len(sys.argv) > 1 else X0
-    sys.stdout.write(toml(x[:len(NAMES)]))
+    # kick_long_gen.py [--kind whip] [GENOME_JSON]
+    args = sys.argv[1:]
+    kind = "chamber"
+    if args[:1] == ["--kind"]:
+        kind, args = args[1], args[2:]
+    names, x0 = KINDS[kind][0], KINDS[kind][1]
+    x = json.loads(args[0]) if args else x0
+    sys.stdout.write(toml(x[:len(names)], kind=kind))
