@@ -119,6 +119,16 @@ HI_WHIP = [22, 0.8, 50, -10,
            90, 0.5, 1.2, 1.2, 30]
 
 
+def whip_of_chamber(x):
+    """The whip genome that plays chamber genome x's motion (no twist): its
+    windup is the chamber. The ball genes after the motion's are kept."""
+    p = dict(zip(NAMES, x))
+    rename = dict(wu_hip="ch_hip", wu_knee="ch_knee", wu_ankle="ch_ankle", wu_dur="ch_dur",
+                  wu_sup_hip="ch_sup_hip", wu_sup_knee="ch_sup_knee", wu_lean="ch_lean",
+                  wu_roll="ch_roll")
+    return [p.get(rename.get(n, n), 0.0) for n in NAMES_WHIP] + list(x[len(NAMES):])
+
+
 def frames_of_whip(x):
     """The whip kick's frames for genome x (see NAMES_WHIP): shift,
     windup (the backswing), strike, follow, recover, shift_back."""
@@ -223,11 +233,14 @@ def toml(x, header=None, overrides=None, kind="chamber"):
 
 
 if __name__ == "__main__":
-    # kick_long_gen.py [--kind whip] [GENOME_JSON]
+    # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE GENOME_FILE]...]
+    # (a type's genome file becomes that type's frame overrides)
     args = sys.argv[1:]
     kind = "chamber"
     if args[:1] == ["--kind"]:
         kind, args = args[1], args[2:]
     names, x0 = KINDS[kind][0], KINDS[kind][1]
     x = json.loads(args[0]) if args else x0
-    sys.stdout.write(toml(x[:len(names)], kind=kind))
+    per_type = {int(t): json.loads(open(f).read())[:len(names)]
+                for t, f in zip(args[1::2], args[2::2])}
+    sys.stdout.write(toml(x[:len(names)], None, per_type, kind=kind))
