@@ -363,19 +363,34 @@ mod tests {
         }
     }
 
+    /// The built-in file with `line` (`name = value`) in its `[type.0]`
+    /// block, in place of that block's own line of the same name.
+    fn with_type0(line: &str) -> String {
+        let name = line.split('=').next().unwrap_or("").trim();
+        let (head, rest) = DEFAULT_KICK_TOML
+            .split_once("[type.0]\n")
+            .expect("the built-in file has a [type.0] block");
+        let end = rest.find("\n[").map_or(rest.len(), |i| i + 1);
+        let block: String = rest[..end]
+            .lines()
+            .filter(|l| l.split('=').next().unwrap_or("").trim() != name)
+            .map(|l| format!("{l}\n"))
+            .collect();
+        format!("{head}[type.0]\n{line}\n{block}{}", &rest[end..])
+    }
+
     #[test]
     fn overrides_unknown_fields_and_bad_values() {
-        // (the file has [type.1] to [type.4] blocks of its own; [type.0] is free)
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nwind_back = 0.123\n");
+        let text = with_type0("wind_back = 0.123");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
         assert_eq!(set.for_type(RobotType::ALL[0]).wind_back, 0.123);
         assert_ne!(set.for_type(RobotType::ALL[1]).wind_back, 0.123);
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nwobble = 1.0\n");
+        let text = with_type0("wobble = 1.0");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("unknown field `wobble`"), "{e}");
         let text = format!("{DEFAULT_KICK_TOML}\n[type.9]\nwind_back = 0.1\n");
         assert!(KickParameterSet::parse(Path::new("k.toml"), &text).is_err());
-        let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\nstrike_duration = 0.0\n");
+        let text = with_type0("strike_duration = 0.0");
         let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("strike_duration"), "{e}");
         let text = DEFAULT_KICK_TOML.replace("wind_back = ", "wind_backs = ");
@@ -383,13 +398,14 @@ mod tests {
         assert!(e.to_string().starts_with("k.toml:"), "{e}");
         // the behaviour's timings are data too, and checked
         let p = KickParameterSet::builtin();
-        assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 0.4);
+        assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 0.8);
+        assert_eq!(p.for_type(RobotType::ALL[2]).settle_time, 0.4);
         for bad in [
             "settle_time = -0.1",
             "rearm_after = 1e9",
             "ball_max_age = nan",
         ] {
-            let text = format!("{DEFAULT_KICK_TOML}\n[type.0]\n{bad}\n");
+            let text = with_type0(bad);
             let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
             let field = bad.split(' ').next().unwrap_or("");
             assert!(e.to_string().contains(field), "{bad}: {e}");
