@@ -434,8 +434,8 @@ mod tests {
         assert!(e.to_string().starts_with("k.toml:"), "{e}");
         // the behaviour's timings are data too, and checked
         let p = KickParameterSet::builtin();
-        assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 0.8);
-        assert_eq!(p.for_type(RobotType::ALL[2]).settle_time, 0.4);
+        assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 1.4);
+        assert_eq!(p.for_type(RobotType::ALL[4]).settle_time, 0.4);
         for bad in [
             "settle_time = -0.1",
             "rearm_after = 1e9",
