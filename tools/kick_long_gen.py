@@ -52,9 +52,11 @@ def clamp(v, lo, hi):
     return min(max(v, lo), hi)
 
 
-def frames_of(x):
-    """The motion's frames (name, duration, saturate, joints) for genome x."""
-    p = dict(zip(NAMES, clip(x)))
+def framed(p, middle):
+    """Both kinds' frames (name, duration, saturate, joints) for the clipped
+    genome p: shift the weight onto the right (support) foot, the kind's
+    own frames (`middle(p, shift_roll)`), follow, recover, back to the
+    walk's stand."""
     r = p["shift_roll"]
     k = r - 7.0
     sh, sk = p["sup_hip"], p["sup_knee"]
@@ -62,19 +64,7 @@ def frames_of(x):
     frames = [("shift", p["shift_dur"], True, dict(
         left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
         hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
-    ch_sa = clamp(p["ch_lean"] - p["ch_sup_hip"] - p["ch_sup_knee"], -45, 70)
-    rr = clamp(r + p["ch_roll"], -20, 24)
-    frames.append(("chamber", p["ch_dur"], True, dict(
-        left_hip_pitch=p["ch_hip"], left_knee_pitch=p["ch_knee"], left_ankle_pitch=p["ch_ankle"],
-        right_hip_pitch=p["ch_sup_hip"], right_knee_pitch=p["ch_sup_knee"], right_ankle_pitch=ch_sa,
-        right_hip_roll=rr, right_ankle_roll=-rr,
-        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))))
-    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
-    frames.append(("strike", p["st_dur"], True, dict(
-        left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
-        left_hip_yaw_pitch=p["st_yaw"],
-        right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
-        right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"])))
+    frames += middle(p, r)
     frames.append(("follow", p["follow_dur"], True, dict()))
     # recover with the torso leaning rec_lean forward over the feet: live,
     # the strike's reaction left the torso behind the feet (a backward fall)
@@ -87,6 +77,28 @@ def frames_of(x):
         left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
         hip_pitch=STAND["hip"], knee_pitch=STAND["knee"], ankle_pitch=STAND["ankle"])))
     return frames
+
+
+def chamber_and_strike(p, r):
+    """The chamber kick's own frames: chamber, strike."""
+    ch_sa = clamp(p["ch_lean"] - p["ch_sup_hip"] - p["ch_sup_knee"], -45, 70)
+    rr = clamp(r + p["ch_roll"], -20, 24)
+    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
+    return [("chamber", p["ch_dur"], True, dict(
+        left_hip_pitch=p["ch_hip"], left_knee_pitch=p["ch_knee"], left_ankle_pitch=p["ch_ankle"],
+        right_hip_pitch=p["ch_sup_hip"], right_knee_pitch=p["ch_sup_knee"], right_ankle_pitch=ch_sa,
+        right_hip_roll=rr, right_ankle_roll=-rr,
+        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))),
+        ("strike", p["st_dur"], True, dict(
+            left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
+            left_hip_yaw_pitch=p["st_yaw"],
+            right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
+            right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"]))]
+
+
+def frames_of(x):
+    """The motion's frames (name, duration, saturate, joints) for genome x."""
+    return framed(dict(zip(NAMES, clip(x))), chamber_and_strike)
 
 
 # The whip kick (session 5): a backswing instead of the chamber, and the
@@ -129,40 +141,28 @@ def whip_of_chamber(x):
     return [p.get(rename.get(n, n), 0.0) for n in NAMES_WHIP] + list(x[len(NAMES):])
 
 
+def windup_and_strike(p, r):
+    """The whip kick's own frames: windup (the backswing), strike."""
+    wu_sa = clamp(p["wu_lean"] - p["wu_sup_hip"] - p["wu_sup_knee"], -45, 70)
+    rr = clamp(r + p["wu_roll"], -20, 24)
+    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
+    return [("windup", p["wu_dur"], True, dict(
+        left_hip_pitch=p["wu_hip"], left_knee_pitch=p["wu_knee"], left_ankle_pitch=p["wu_ankle"],
+        right_hip_pitch=p["wu_sup_hip"], right_knee_pitch=p["wu_sup_knee"], right_ankle_pitch=wu_sa,
+        right_hip_roll=rr, right_ankle_roll=-rr, right_hip_yaw_pitch=p["wu_twist"],
+        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))),
+        ("strike", p["st_dur"], True, dict(
+            left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
+            left_hip_yaw_pitch=p["st_yaw"], right_hip_yaw_pitch=p["st_twist"],
+            right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
+            right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"]))]
+
+
 def frames_of_whip(x):
     """The whip kick's frames for genome x (see NAMES_WHIP): shift,
     windup (the backswing), strike, follow, recover, shift_back."""
     p = dict(zip(NAMES_WHIP, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_WHIP, HI_WHIP)]))
-    r = p["shift_roll"]
-    k = r - 7.0
-    sh, sk = p["sup_hip"], p["sup_knee"]
-    sa = clamp(-(sh + sk), -45, 70)
-    frames = [("shift", p["shift_dur"], True, dict(
-        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
-    wu_sa = clamp(p["wu_lean"] - p["wu_sup_hip"] - p["wu_sup_knee"], -45, 70)
-    rr = clamp(r + p["wu_roll"], -20, 24)
-    frames.append(("windup", p["wu_dur"], True, dict(
-        left_hip_pitch=p["wu_hip"], left_knee_pitch=p["wu_knee"], left_ankle_pitch=p["wu_ankle"],
-        right_hip_pitch=p["wu_sup_hip"], right_knee_pitch=p["wu_sup_knee"], right_ankle_pitch=wu_sa,
-        right_hip_roll=rr, right_ankle_roll=-rr, right_hip_yaw_pitch=p["wu_twist"],
-        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))))
-    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
-    frames.append(("strike", p["st_dur"], True, dict(
-        left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
-        left_hip_yaw_pitch=p["st_yaw"], right_hip_yaw_pitch=p["st_twist"],
-        right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
-        right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"])))
-    frames.append(("follow", p["follow_dur"], True, dict()))
-    frames.append(("recover", p["recover_dur"], True, dict(
-        hip_pitch=clamp(sh + p["rec_lean"], -25, 100), knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
-        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        shoulder_pitch=-90)))
-    frames.append(("shift_back", p["back_dur"], True, dict(
-        left_hip_roll=-STAND["roll"], right_hip_roll=STAND["roll"],
-        left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
-        hip_pitch=STAND["hip"], knee_pitch=STAND["knee"], ankle_pitch=STAND["ankle"])))
-    return frames
+    return framed(p, windup_and_strike)
 
 
 HEADER = """\
