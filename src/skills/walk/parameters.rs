@@ -188,43 +188,47 @@ impl WalkParameters {
                 self.double_support_ratio
             ));
         }
-        if !(0.0..=0.5).contains(&self.swing_ramp) {
-            return Err(format!(
-                "swing_ramp = {}: must be in [0, 0.5]",
-                self.swing_ramp
-            ));
-        }
-        for (name, v) in [
-            ("shift_duration", self.shift_duration),
-            ("start_shift_duration", self.start_shift_duration),
+        // (name, value, lowest, highest, unit): closed ranges
+        for (name, v, lo, hi, unit) in [
+            ("swing_ramp", self.swing_ramp, 0.0, 0.5, ""),
+            (
+                "shift_duration",
+                self.shift_duration,
+                f64::NEG_INFINITY,
+                2.0,
+                " s",
+            ),
+            (
+                "start_shift_duration",
+                self.start_shift_duration,
+                f64::NEG_INFINITY,
+                2.0,
+                " s",
+            ),
+            (
+                "tilt_time_constant",
+                self.tilt_time_constant,
+                0.0,
+                5.0,
+                " s",
+            ),
+            ("leg_speed_fraction", self.leg_speed_fraction, 0.0, 2.0, ""),
+            (
+                "torso_height_per_mps",
+                self.torso_height_per_mps,
+                -0.1,
+                0.1,
+                " m per m/s",
+            ),
+            ("max_step_adjust", self.max_step_adjust, 0.0, 0.1, " m"),
         ] {
-            if v > 2.0 {
-                return Err(format!("{name} = {v}: at most 2 s"));
+            if !(lo..=hi).contains(&v) {
+                return Err(if lo == f64::NEG_INFINITY {
+                    format!("{name} = {v}: at most {hi}{unit}")
+                } else {
+                    format!("{name} = {v}: must be in [{lo}, {hi}]{unit}")
+                });
             }
-        }
-        if !(0.0..=5.0).contains(&self.tilt_time_constant) {
-            return Err(format!(
-                "tilt_time_constant = {}: must be in [0, 5] s",
-                self.tilt_time_constant
-            ));
-        }
-        if !(0.0..=2.0).contains(&self.leg_speed_fraction) {
-            return Err(format!(
-                "leg_speed_fraction = {}: must be in [0, 2]",
-                self.leg_speed_fraction
-            ));
-        }
-        if !(-0.1..=0.1).contains(&self.torso_height_per_mps) {
-            return Err(format!(
-                "torso_height_per_mps = {}: must be in [-0.1, 0.1] m per m/s",
-                self.torso_height_per_mps
-            ));
-        }
-        if !(0.0..=0.1).contains(&self.max_step_adjust) {
-            return Err(format!(
-                "max_step_adjust = {}: must be in [0, 0.1] m",
-                self.max_step_adjust
-            ));
         }
         if self.step_duration < 0.06 {
             return Err("step_duration: at least three cycles (0.06 s)".to_owned());
@@ -277,9 +281,20 @@ mod tests {
 
     /// The built-in file with `line` (a field the block lacks) added to its
     /// [type.2] block (TOML forbids a second [type.2]).
+    /// The built-in file with `line` in its `[type.2]` block, replacing
+    /// that block's own line of the same field, if any.
     fn with_type_2(line: &str) -> String {
-        assert!(DEFAULT_WALK_TOML.contains("\n[type.2]\n"));
-        DEFAULT_WALK_TOML.replacen("\n[type.2]\n", &format!("\n[type.2]\n{line}\n"), 1)
+        let name = line.split('=').next().unwrap_or("").trim();
+        let (head, rest) = DEFAULT_WALK_TOML
+            .split_once("\n[type.2]\n")
+            .expect("the built-in file has a [type.2] block");
+        let end = rest.find("\n[").map_or(rest.len(), |i| i + 1);
+        let block: String = rest[..end]
+            .lines()
+            .filter(|l| l.split('=').next().unwrap_or("").trim() != name)
+            .map(|l| format!("{l}\n"))
+            .collect();
+        format!("{head}\n[type.2]\n{line}\n{block}{}", &rest[end..])
     }
 
     #[test]
@@ -311,5 +326,29 @@ mod tests {
         let text = with_type_2("com_height = -1.0");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().contains("com_height"), "{e}");
+        // the ranged fields name themselves and their bounds, NaN included
+        for (line, says) in [
+            ("swing_ramp = 0.6", "swing_ramp = 0.6: must be in [0, 0.5]"),
+            ("shift_duration = 2.5", "shift_duration = 2.5: at most 2 s"),
+            (
+                "start_shift_duration = nan",
+                "start_shift_duration = NaN: at most 2 s",
+            ),
+            ("tilt_time_constant = -1.0", "must be in [0, 5] s"),
+            (
+                "torso_height_per_mps = 0.2",
+                "must be in [-0.1, 0.1] m per m/s",
+            ),
+            (
+                "max_step_adjust = 0.2",
+                "max_step_adjust = 0.2: must be in [0, 0.1] m",
+            ),
+        ] {
+            let text = with_type_2(line);
+            let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
+            assert!(e.to_string().contains(says), "{line}: {e}");
+        }
+        let text = with_type_2("shift_duration = 2.0");
+        assert!(WalkParameterSet::parse(Path::new("w.toml"), &text).is_ok());
     }
 }
