@@ -218,6 +218,25 @@ pub fn parse_checked<T: serde::de::DeserializeOwned + Validate>(
     Ok(value)
 }
 
+/// `text` (a per-type file of [`parse_per_type`]) with `line` (`name =
+/// value`) in its `[type.N]` block, in place of that block's own line of
+/// the same name, if any: for tests of one override.
+#[cfg(test)]
+pub fn with_type_line(text: &str, robot_type: u8, line: &str) -> String {
+    let header = format!("[type.{robot_type}]\n");
+    let name = line.split('=').next().unwrap_or("").trim();
+    let (head, rest) = text
+        .split_once(header.as_str())
+        .unwrap_or_else(|| panic!("the file has a {header} block"));
+    let end = rest.find("\n[").map_or(rest.len(), |i| i + 1);
+    let block: String = rest[..end]
+        .lines()
+        .filter(|l| l.split('=').next().unwrap_or("").trim() != name)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    format!("{head}{header}{line}\n{block}{}", &rest[end..])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -399,20 +399,9 @@ mod tests {
         }
     }
 
-    /// The built-in file with `line` (`name = value`) in its `[type.0]`
-    /// block, in place of that block's own line of the same name.
+    /// The built-in file with `line` in its `[type.0]` block.
     fn with_type0(line: &str) -> String {
-        let name = line.split('=').next().unwrap_or("").trim();
-        let (head, rest) = DEFAULT_KICK_TOML
-            .split_once("[type.0]\n")
-            .expect("the built-in file has a [type.0] block");
-        let end = rest.find("\n[").map_or(rest.len(), |i| i + 1);
-        let block: String = rest[..end]
-            .lines()
-            .filter(|l| l.split('=').next().unwrap_or("").trim() != name)
-            .map(|l| format!("{l}\n"))
-            .collect();
-        format!("{head}[type.0]\n{line}\n{block}{}", &rest[end..])
+        crate::data_file::with_type_line(DEFAULT_KICK_TOML, 0, line)
     }
 
     #[test]

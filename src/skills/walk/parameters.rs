@@ -281,20 +281,9 @@ mod tests {
 
     /// The built-in file with `line` (a field the block lacks) added to its
     /// [type.2] block (TOML forbids a second [type.2]).
-    /// The built-in file with `line` in its `[type.2]` block, replacing
-    /// that block's own line of the same field, if any.
+    /// The built-in file with `line` in its `[type.2]` block.
     fn with_type_2(line: &str) -> String {
-        let name = line.split('=').next().unwrap_or("").trim();
-        let (head, rest) = DEFAULT_WALK_TOML
-            .split_once("\n[type.2]\n")
-            .expect("the built-in file has a [type.2] block");
-        let end = rest.find("\n[").map_or(rest.len(), |i| i + 1);
-        let block: String = rest[..end]
-            .lines()
-            .filter(|l| l.split('=').next().unwrap_or("").trim() != name)
-            .map(|l| format!("{l}\n"))
-            .collect();
-        format!("{head}\n[type.2]\n{line}\n{block}{}", &rest[end..])
+        crate::data_file::with_type_line(DEFAULT_WALK_TOML, 2, line)
     }
 
     #[test]
