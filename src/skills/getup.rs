@@ -88,7 +88,15 @@ impl Posture {
             Posture::Falling {
                 forward: up.x < 0.0,
             }
-        } else if up.x.abs() >= up.y.abs() {
+        } else {
+            Posture::lying_by(up)
+        }
+    }
+
+    /// Which way a lying body lies, from up in the torso frame (any
+    /// length): the larger horizontal part says front/back or side.
+    fn lying_by(up: nalgebra::Vector3<f64>) -> Posture {
+        if up.x.abs() >= up.y.abs() {
             if up.x < 0.0 {
                 Posture::FallenFront
             } else {
@@ -114,15 +122,7 @@ impl Posture {
             Posture::Falling { .. } => Posture::Falling {
                 forward: up.x < 0.0,
             },
-            _ if up.x.abs() >= up.y.abs() => {
-                if up.x < 0.0 {
-                    Posture::FallenFront
-                } else {
-                    Posture::FallenBack
-                }
-            }
-            _ if up.y < 0.0 => Posture::FallenSide { side: Side::Left },
-            _ => Posture::FallenSide { side: Side::Right },
+            _ => Posture::lying_by(up),
         }
     }
 
