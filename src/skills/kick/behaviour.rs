@@ -317,9 +317,9 @@ impl KickBehaviour {
                     }
                     ApproachStep::Kick { side, direction } => {
                         let fresh = world.ball.time_since_seen(now).is_some_and(|a| a <= 0.1);
-                        let settle = self.skill.parameters().settle_time;
-                        let settled = self.standing_since.is_some_and(|s| now - s >= settle);
-                        let p = self.skill.parameters();
+                        let settled = self
+                            .standing_since
+                            .is_some_and(|s| now - s >= p.settle_time);
                         let placed = self.misplaced >= p.place_retries
                             || matches!(
                                 approach_with_side(
@@ -341,8 +341,7 @@ impl KickBehaviour {
                             );
                             self.misplaced += 1;
                             self.in_pose = false;
-                        }
-                        if settled && fresh && placed {
+                        } else if settled && fresh {
                             tracing::info!(
                                 time = now,
                                 ?side,
