@@ -209,9 +209,11 @@ impl WalkEngine {
         let double_support_cycles = ((step_cycles as f64 * params.double_support_ratio).round()
             as usize)
             .min(step_cycles - 2);
-        let shift_cycles = ((params.shift_duration / dt).round() as usize).max(step_cycles);
+        // a weight shift lasts at least one step
+        let shift = |duration: f64| ((duration / dt).round() as usize).max(step_cycles);
+        let shift_cycles = shift(params.shift_duration);
         let start_shift_cycles = if params.start_shift_duration > 0.0 {
-            ((params.start_shift_duration / dt).round() as usize).max(step_cycles)
+            shift(params.start_shift_duration)
         } else {
             shift_cycles
         };
@@ -549,11 +551,15 @@ impl WalkEngine {
         let Some(mut a) = self.current else {
             return;
         };
-
         let Some(f) = a.step.swing() else {
             return;
         };
         if a.k + 1 >= self.single_support_cycles() {
+            return;
+        }
+        // no offset asked and none applied: the planned landing stands (the
+        // usual case every cycle, the capture step being off)
+        if self.step_adjust == Vector2::zeros() && a.step.target == a.planned {
             return;
         }
         if self.step_adjust == Vector2::zeros() {

@@ -279,8 +279,6 @@ mod tests {
         }
     }
 
-    /// The built-in file with `line` (a field the block lacks) added to its
-    /// [type.2] block (TOML forbids a second [type.2]).
     /// The built-in file with `line` in its `[type.2]` block.
     fn with_type_2(line: &str) -> String {
         crate::data_file::with_type_line(DEFAULT_WALK_TOML, 2, line)
