@@ -25,7 +25,7 @@ Writes --out/log.jsonl (one line a sample), --out/best.json (the best
 genome so far) and --out/mean.json (the search distribution's mean, which
 a noisy score makes the better pick to re-measure). Dev tool: it only runs nao3d commands.
 """
-import argparse, json, os, re, subprocess, sys
+import argparse, json, os, re, statistics, subprocess, sys
 import cma
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -92,9 +92,7 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     n = max(len(travel), 1)
     mean = sum(travel) / n
     # the median travel: one lucky or mis-hit kick of 4 moves it less
-    typical = sorted(travel)[n // 2] if travel and use_median else mean
-    if travel and use_median and n % 2 == 0:
-        typical = (sorted(travel)[n // 2 - 1] + sorted(travel)[n // 2]) / 2
+    typical = statistics.median(travel) if travel and use_median else mean
     f = typical + height_gain * sum(height) / n - fall_penalty * falls / max(trials, 1) - dir_weight * d
     f += launch_gain * sum(launch) / max(len(launch), 1)
     return f, mean, falls, max(height, default=0.0)
