@@ -71,7 +71,8 @@ enum Command {
     /// whole data folder, as the player reads them; prints
     /// `file:line: what is wrong` and exits 1 on any error.
     Check {
-        /// The files to check.
+        /// The files to check; a folder with params/ in it is a whole data
+        /// folder, any other folder is checked file by file.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
@@ -242,8 +243,11 @@ fn main() -> ExitCode {
             match nao3d::agent::replay::replay(&dir, &mut out) {
                 Ok(summary) => {
                     eprintln!(
-                        "replay: {} messages, {} parse errors, {} unknown predicates",
-                        summary.messages, summary.parse_errors, summary.unknown_predicates
+                        "replay: {} messages, {} parse errors, {} unknown predicates, {} non-finite sensors dropped",
+                        summary.messages,
+                        summary.parse_errors,
+                        summary.unknown_predicates,
+                        summary.non_finite_predicates
                     );
                     ExitCode::SUCCESS
                 }

@@ -4,7 +4,8 @@
 //! to [`crate::setplay::check_file`]; TOML files are told apart by their
 //! contents (a keyframe motion has `[[frame]]`s) or their name (the
 //! `params/` and `formations/` files of [`super::data::PlayerData`]); a
-//! folder is read as a whole data folder (`--data DIR`).
+//! folder with a `params/` in it is read as a whole data folder (`--data
+//! DIR`), any other folder (`params/`, `motions/`) file by file.
 
 use std::path::Path;
 
@@ -53,7 +54,11 @@ const PARAMETER_FILES: &[(&str, &str, Loader)] = &[
 /// Checks `path`: a data folder, a TOML data file or a setplay XML file.
 pub fn check_file(path: &Path) -> Result<CheckReport, Vec<Diagnostic>> {
     if path.is_dir() {
-        return check_data_folder(path);
+        return if path.join("params").is_dir() {
+            check_data_folder(path)
+        } else {
+            check_folder_of_files(path)
+        };
     }
     match path.extension().and_then(|e| e.to_str()) {
         Some("toml") => check_toml(path),
@@ -74,6 +79,43 @@ fn check_data_folder(dir: &Path) -> Result<CheckReport, Vec<Diagnostic>> {
             "data folder: params, formation, motions and {} setplays",
             data.setplays.len()
         ),
+        notes: Vec::new(),
+    })
+}
+
+/// A folder that is not a data folder (no `params/` in it), such as
+/// `params/`, `motions/` or `setplays/`: each of its `.toml` and `.xml` files,
+/// in name order, as [`check_file`] checks it alone.
+fn check_folder_of_files(dir: &Path) -> Result<CheckReport, Vec<Diagnostic>> {
+    let entries = std::fs::read_dir(dir).map_err(|e| vec![Diagnostic::file(dir, e.to_string())])?;
+    let mut files: Vec<_> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file() && matches!(p.extension().and_then(|e| e.to_str()), Some("toml" | "xml"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(vec![Diagnostic::file(
+            dir,
+            "neither a data folder (it has no params/) nor a folder of .toml or .xml data files",
+        )]);
+    }
+    let mut errors = Vec::new();
+    for f in &files {
+        if let Err(mut e) = check_file(f) {
+            errors.append(&mut e);
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(CheckReport {
+        kind: "folder",
+        summary: match files.len() {
+            1 => "1 data file".to_owned(),
+            n => format!("{n} data files"),
+        },
         notes: Vec::new(),
     })
 }
@@ -206,6 +248,24 @@ mod tests {
         assert_eq!(e[0].path, p, "{e:?}");
         assert_eq!(e[0].line, Some(line), "{e:?}");
         assert!(e[0].message.contains("step_lenght"), "{e:?}");
+    }
+
+    #[test]
+    fn a_folder_of_data_files_is_checked_file_by_file() {
+        let r = check_file(&root().join("motions")).unwrap();
+        assert_eq!(r.kind, "folder");
+        let motions = std::fs::read_dir(root().join("motions")).unwrap().count();
+        assert_eq!(r.summary, format!("{motions} data files"));
+        let dir = std::env::temp_dir().join(format!("nao3d-check-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("getup.toml"), "settle_time = 0.1\nbogus = 1\n").unwrap();
+        std::fs::write(dir.join("notes.txt"), "not data").unwrap();
+        let e = check_file(&dir).unwrap_err();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert!(e[0].path.ends_with("getup.toml"), "{e:?}");
+        std::fs::remove_file(dir.join("getup.toml")).unwrap();
+        let e = check_file(&dir).unwrap_err();
+        assert!(e[0].message.contains("neither a data folder"), "{e:?}");
     }
 
     #[test]

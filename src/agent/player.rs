@@ -34,6 +34,9 @@ pub struct PlayerStats {
     pub messages: u64,
     pub parse_errors: u64,
     pub unknown_predicates: u64,
+    /// Body-sensor predicates dropped for a non-finite value (the rest of
+    /// their messages was used).
+    pub non_finite_predicates: u64,
     /// Microseconds of think time (parse to encoded reply), summed.
     pub think_micros: u64,
     pub max_think_micros: u64,
@@ -82,6 +85,19 @@ pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, 
         match parse(&frame) {
             Ok(perception) => {
                 stats.unknown_predicates += u64::from(perception.unknown_predicates);
+                if perception.non_finite_predicates > 0 {
+                    let before = stats.non_finite_predicates;
+                    let after = before + u64::from(perception.non_finite_predicates);
+                    stats.non_finite_predicates = after;
+                    // A robot whose physics blew up can send them every cycle:
+                    // log the first and then at each doubling of the count.
+                    if before == 0 || after.ilog2() > before.ilog2() {
+                        warn!(
+                            non_finite_predicates = stats.non_finite_predicates,
+                            "dropped a sensor with a non-finite value; kept the rest of the message"
+                        );
+                    }
+                }
                 brain.perceive(&perception);
             }
             Err(e) => {

@@ -109,6 +109,8 @@ pub struct ReplaySummary {
     pub messages: usize,
     pub parse_errors: usize,
     pub unknown_predicates: u64,
+    /// Body-sensor predicates dropped for a non-finite value.
+    pub non_finite_predicates: u64,
 }
 
 /// Replays `dir/server.sexp`, writing JSON lines to `out`.
@@ -148,6 +150,7 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
                     game_time = gs.game_time.or(game_time);
                 }
                 summary.unknown_predicates += u64::from(p.unknown_predicates);
+                summary.non_finite_predicates += u64::from(p.non_finite_predicates);
                 world.update(&p);
                 if let Some((x, y, r)) = answers.get(i).and_then(|a| beam_of(a)) {
                     world.beamed(x, y, r);

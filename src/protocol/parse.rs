@@ -152,7 +152,40 @@ fn number(i: &[u8]) -> Res<'_, f64> {
     let (r, a) = atom(i)?;
     match parse_f64(a) {
         Some(v) => Ok((r, v)),
+        None if is_non_finite_literal(a) => fail(i, NOT_FINITE),
         None => fail(i, "expected a finite number"),
+    }
+}
+
+/// The fault of a well-formed number that is not finite (`nan`, `-nan`,
+/// `inf`, `1e999`). The server prints such values when a robot's physics
+/// blows up; [`sensor`] drops the one predicate that holds it.
+const NOT_FINITE: &str = "a number that is not finite";
+
+/// Whether a token is a number literal whose value is NaN or infinite.
+fn is_non_finite_literal(a: &[u8]) -> bool {
+    std::str::from_utf8(a)
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .is_some_and(|v| !v.is_finite())
+}
+
+/// Parses the body of a body-sensor predicate (gyro, accelerometer, joint
+/// angle, foot pressure) whose name `i` follows. When one of its values is
+/// not finite, the predicate alone is dropped and counted in
+/// [`Perception::non_finite_predicates`], so the cycle's other percepts
+/// (joints, vision, game state) are kept; any other fault is the message's.
+fn sensor<'a>(
+    i: &'a [u8],
+    p: &mut Perception<'a>,
+    body: impl FnOnce(&'a [u8], &mut Perception<'a>) -> Res<'a, ()>,
+) -> Res<'a, ()> {
+    match body(i, p) {
+        Err(nom::Err::Error(f)) if f.what == NOT_FINITE => {
+            p.non_finite_predicates += 1;
+            skip_rest(i)
+        }
+        other => other,
     }
 }
 
@@ -281,23 +314,23 @@ fn predicate<'a>(i: &'a [u8], p: &mut Perception<'a>) -> Res<'a, ()> {
             close(i)
         }
         b"GS" => game_state(i, p),
-        b"GYR" => {
+        b"GYR" => sensor(i, p, |i, p| {
             let (i, ()) = keyed(i, b"n", "expected (n torso)", |i| {
                 atom(i).map(|(r, _)| (r, ()))
             })?;
             let (i, v) = keyed(i, b"rt", "expected (rt x y z)", vector3)?;
             p.gyro = Some(v.map(f64::to_radians));
             close(i)
-        }
-        b"ACC" => {
+        }),
+        b"ACC" => sensor(i, p, |i, p| {
             let (i, ()) = keyed(i, b"n", "expected (n torso)", |i| {
                 atom(i).map(|(r, _)| (r, ()))
             })?;
             let (i, v) = keyed(i, b"a", "expected (a x y z)", vector3)?;
             p.accelerometer = Some(v);
             close(i)
-        }
-        b"HJ" => {
+        }),
+        b"HJ" => sensor(i, p, |i, p| {
             let (i, joint) = keyed(i, b"n", "expected (n JOINT)", atom)?;
             let (i, deg) = keyed(i, b"ax", "expected (ax DEG)", number)?;
             match JointId::from_perceptor_name(joint) {
@@ -305,8 +338,8 @@ fn predicate<'a>(i: &'a [u8], p: &mut Perception<'a>) -> Res<'a, ()> {
                 None => p.unknown_predicates += 1,
             }
             close(i)
-        }
-        b"FRP" => {
+        }),
+        b"FRP" => sensor(i, p, |i, p| {
             let (i, sensor) = keyed(i, b"n", "expected (n FOOT)", atom)?;
             let (i, center) = keyed(i, b"c", "expected (c x y z)", vector3)?;
             let (i, force) = keyed(i, b"f", "expected (f x y z)", vector3)?;
@@ -315,7 +348,7 @@ fn predicate<'a>(i: &'a [u8], p: &mut Perception<'a>) -> Res<'a, ()> {
                 None => p.unknown_predicates += 1,
             }
             close(i)
-        }
+        }),
         b"See" => see(i, p),
         b"hear" => hear(i, p),
         _ => {
@@ -638,6 +671,29 @@ mod tests {
         // deep but balanced unknown predicate: skipped, not an error
         let p = parse(deep_balanced.as_bytes()).unwrap();
         assert_eq!(p.unknown_predicates, 1);
+    }
+
+    #[test]
+    fn a_sensor_with_a_non_finite_value_is_dropped_alone() {
+        let p = parse(b"(time (now 5.00))(GYR (n torso) (rt nan -nan 1.00))(ACC (n torso) (a 0.00 inf 9.81))(HJ (n hj1) (ax 12.00))(HJ (n hj2) (ax 1e999))(FRP (n lf) (c 0 0 0) (f 0 0 nan))(GS (t 3.00) (pm PlayOn))").unwrap();
+        assert_eq!(p.non_finite_predicates, 4);
+        assert_eq!(p.time, Some(5.0));
+        assert_eq!(p.gyro, None);
+        assert_eq!(p.accelerometer, None);
+        assert_eq!(p.joints[JointId::HeadYaw], Some(12f64.to_radians()));
+        assert_eq!(p.joints[JointId::HeadPitch], None);
+        assert!(p.foot_pressure.iter().all(Option::is_none));
+        assert_eq!(p.game_state.unwrap().game_time, Some(3.0));
+    }
+
+    #[test]
+    fn a_sensor_with_a_word_for_a_number_still_spoils_the_message() {
+        // not a number at all: the message is malformed, not a physics blow-up
+        assert!(parse(b"(GYR (n torso) (rt 1 2 x))(HJ (n hj1) (ax 1.00))").is_err());
+        // and a non-finite value outside the body sensors stays an error
+        assert!(parse(b"(GS (t nan) (pm PlayOn))").is_err());
+        // a non-finite value in an unbalanced predicate is still truncation
+        assert!(parse(b"(GYR (n torso) (rt nan 0 0)").is_err());
     }
 
     #[test]

@@ -285,4 +285,8 @@ pub struct Perception<'a> {
     pub training: TrainingTruth,
     /// Predicates (or sub-entries) this parser does not know, skipped.
     pub unknown_predicates: u32,
+    /// Body-sensor predicates dropped because a value was not finite (the
+    /// server prints `nan` when a robot's physics blows up); the rest of the
+    /// message is kept.
+    pub non_finite_predicates: u32,
 }
