@@ -100,6 +100,9 @@ pub struct GetUpTrack {
     standing_since: Option<f64>,
     /// Whether the torso is under the fallen height now.
     lying: bool,
+    /// Whether the torso is under the standing height now (where a rise
+    /// can go over the head; a body that is up and leans back cannot).
+    low: bool,
     /// Times the torso came under the fallen height (1 = one fall, no
     /// failed rise that got the torso over it and back down).
     pub lying_episodes: u32,
@@ -110,8 +113,12 @@ pub struct GetUpTrack {
     /// Lowest z of the torso's forward axis after lying: -1 = it has been
     /// face down (a roll from the back worked), +1 face up all along.
     pub min_forward_z: f64,
-    /// Highest z of the torso's forward axis after lying: from face down,
-    /// over 0 means the rise went over the head onto the back.
+    /// Highest z of the torso's forward axis after lying, while the torso
+    /// is under the standing height: from face down, over 0 means the rise
+    /// went over the head onto the back (a risen body that leans back a few
+    /// degrees before it holds still does not count: it read as over the
+    /// head and made `tools/getup_cma.py --direct` score type 4's best rise
+    /// worst).
     pub max_forward_z: f64,
     /// Most upright after lying, until standing: the cosine of the
     /// smallest tilt (a failed rise that came near upright scores near 1).
@@ -129,6 +136,7 @@ impl GetUpTrack {
         }
         self.start.get_or_insert(time);
         let lying = z < AgentPose::FALLEN_HEIGHT;
+        self.low = z < STAND_HEIGHT;
         if lying && !self.lying {
             self.lying_episodes += 1;
         }
@@ -156,9 +164,10 @@ impl GetUpTrack {
     }
 
     /// Takes the z of the torso's forward axis of the sample just added:
-    /// its range from lying until standing.
+    /// its range from lying until standing, over the samples with the torso
+    /// under the standing height.
     pub fn add_forward(&mut self, forward_z: f64) {
-        if self.lying_at.is_some() && self.time.is_none() {
+        if self.lying_at.is_some() && self.time.is_none() && self.low {
             self.min_forward_z = self.min_forward_z.min(forward_z);
             self.max_forward_z = self.max_forward_z.max(forward_z);
         }
@@ -403,6 +412,26 @@ mod tests {
         // after standing: no longer counted
         sample(&mut t, time, 0.1, 0.0, 1.0);
         assert_eq!(t.max_forward_z, 0.9);
+    }
+
+    #[test]
+    fn a_risen_body_that_leans_back_is_not_over_the_head() {
+        let mut t = GetUpTrack::default();
+        let sample = |t: &mut GetUpTrack, time: f64, z: f64, up_z: f64, fwd: f64| {
+            t.add(time, z, up_z);
+            t.add_forward(fwd);
+        };
+        sample(&mut t, 0.0, 0.1, 0.0, -1.0); // face down
+        sample(&mut t, 0.04, 0.2, 0.6, -0.8); // rising, face still down
+                                              // up, tilted back 20 deg (not yet standing), then upright
+        sample(&mut t, 0.08, 0.34, 0.94, 0.34);
+        let mut time = 0.12;
+        while t.time.is_none() && time < 2.0 {
+            sample(&mut t, time, 0.36, 1.0, 0.05);
+            time += 0.04;
+        }
+        assert!(t.time.is_some());
+        assert_eq!((t.min_forward_z, t.max_forward_z), (-1.0, -0.8));
     }
 
     #[test]
