@@ -390,13 +390,15 @@ mod tests {
         assert!(t.time.is_some());
     }
 
+    /// One sample with the forward axis' z too.
+    fn sample(t: &mut GetUpTrack, time: f64, z: f64, up_z: f64, fwd: f64) {
+        t.add(time, z, up_z);
+        t.add_forward(fwd);
+    }
+
     #[test]
     fn a_rise_over_the_head_shows_in_the_forward_axis_range() {
         let mut t = GetUpTrack::default();
-        let sample = |t: &mut GetUpTrack, time: f64, z: f64, up_z: f64, fwd: f64| {
-            t.add(time, z, up_z);
-            t.add_forward(fwd);
-        };
         sample(&mut t, 0.0, 0.36, 1.0, 0.5); // standing: not counted
         sample(&mut t, 0.04, 0.1, 0.0, -1.0); // face down
         assert_eq!((t.min_forward_z, t.max_forward_z), (-1.0, -1.0));
@@ -417,10 +419,6 @@ mod tests {
     #[test]
     fn a_risen_body_that_leans_back_is_not_over_the_head() {
         let mut t = GetUpTrack::default();
-        let sample = |t: &mut GetUpTrack, time: f64, z: f64, up_z: f64, fwd: f64| {
-            t.add(time, z, up_z);
-            t.add_forward(fwd);
-        };
         sample(&mut t, 0.0, 0.1, 0.0, -1.0); // face down
         sample(&mut t, 0.04, 0.2, 0.6, -0.8); // rising, face still down
                                               // up, tilted back 20 deg (not yet standing), then upright
