@@ -616,8 +616,13 @@ mod tests {
     use crate::protocol::JointId;
     use crate::skills::joint_control::CYCLE;
 
+    /// The file's parameters with no type rising face down at once: the
+    /// settling rules these tests are about (the file sets `front_at_once`
+    /// for every type since session 6; its own tests set it themselves).
     fn params() -> GetUpParams {
-        toml::from_str(DEFAULT_GETUP_TOML).unwrap()
+        let mut p: GetUpParams = toml::from_str(DEFAULT_GETUP_TOML).unwrap();
+        p.front_at_once = [false; 5];
+        p
     }
 
     fn body(angular_speed: f64) -> BodyState {
