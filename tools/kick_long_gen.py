@@ -165,6 +165,43 @@ def frames_of_whip(x):
     return framed(p, windup_and_strike)
 
 
+# The thrust kick (session 6): the whip kick plus the kicking hip's roll at
+# the strike (st_kroll, the kicking leg's absolute hip roll, + outward), so
+# that a kick off the heading can add the roll chain's speed to the pitch
+# chain's along the ball's direction. Session 6 measured (the kick bench's
+# foot trace): the foot's centre at about 3 m/s at contact and the ball at
+# about 2 x that; the kicking leg's own joints are then at their cap, so
+# more speed has to come from the support chain (hip extension and the
+# pelvis's rotation, whose axis is the kicking hip's), the hip yaw-pitch
+# twist and the roll chain.
+NAMES_THRUST = NAMES_WHIP + ["st_kroll"]
+X0_THRUST = X0_WHIP + [0.0]
+LO_THRUST = LO_WHIP + [-20]
+HI_THRUST = HI_WHIP + [30]
+
+
+def thrust_of_chamber(x):
+    """The thrust genome that plays chamber genome x's motion: the whip
+    genome of it, and the kicking hip roll of its shift at the strike."""
+    w = whip_of_chamber(x)
+    n = len(NAMES_WHIP)
+    kroll = clamp(x[0], LO[0], HI[0]) - 7.0
+    return w[:n] + [kroll] + w[n:]
+
+
+def frames_of_thrust(x):
+    """The thrust kick's frames: the whip kick's, with the kicking hip (and,
+    against it, ankle) roll st_kroll in the strike."""
+    p = dict(zip(NAMES_THRUST, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_THRUST, HI_THRUST)]))
+
+    def middle(p, r):
+        frames = windup_and_strike(p, r)
+        name, d, sat, j = frames[-1]
+        j = dict(j, left_hip_roll=p["st_kroll"], left_ankle_roll=-p["st_kroll"])
+        return frames[:-1] + [(name, d, sat, j)]
+    return framed(p, middle)
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -199,10 +236,15 @@ HEADER_WHIP = """\
 # (keyframe_pass_table in params/kick.toml).
 """
 
+HEADER_THRUST = HEADER_WHIP.replace(
+    "# The whip kick:", "# The thrust kick (the whip kick with the kicking hip's roll at the\n"
+    "# strike):").replace("(--kind whip)", "(--kind thrust)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
     "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
+    "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
 }
 
 

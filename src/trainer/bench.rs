@@ -657,6 +657,7 @@ pub(crate) mod tests {
             team_right: None,
             ball: None,
             agents: vec![a],
+            feet: Vec::new(),
             new_fouls: Vec::new(),
         };
         (s, a)

@@ -20,7 +20,12 @@
 //! [`AgentPose::FALLEN_HEIGHT`] at any time of the trial; the launch speed
 //! is the ball's fastest (3D) speed between two monitor samples in the
 //! trial: what the kick gave it (drag, bounces and the roll only slow it;
-//! the contact time can be an approach's nudge before the kick).
+//! the contact time can be an approach's nudge before the kick). The foot
+//! speed is the fastest foot centre's speed between two samples in the
+//! interval where the ball first moves faster than [`KICK_SPEED`] and the
+//! three before it (the monitor shows the foot bodies,
+//! [`super::scene::FOOT_MESHES`]): with the launch speed it says how much
+//! of the kick is the foot's speed and how much the contact's bounce.
 
 use std::process::ExitCode;
 
@@ -77,7 +82,7 @@ pub struct KickArgs {
 }
 
 /// The kick bench's columns (the runner appends `wall_s`).
-pub const KICK_COLUMNS: [&str; 8] = [
+pub const KICK_COLUMNS: [&str; 9] = [
     "travel_m",
     "dir_err_deg",
     "dist_err_m",
@@ -86,7 +91,15 @@ pub const KICK_COLUMNS: [&str; 8] = [
     "max_ball_z_m",
     "roll_s",
     "launch_mps",
+    "foot_mps",
 ];
+
+/// The ball's speed between two samples from which on it counts as kicked
+/// (for the foot speed at the kick), m/s.
+pub const KICK_SPEED: f64 = 1.0;
+/// Sample intervals before the kick's first one searched for the foot's
+/// peak speed (the monitor samples every 0.04 s: 0.12 s).
+const FOOT_WINDOW: usize = 3;
 
 /// One kick trial, measured from monitor samples (global frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +125,16 @@ pub struct KickTrack {
     pub launch_speed: f64,
     /// The previous sample's time and ball centre (for the launch speed).
     previous: Option<(f64, [f64; 3])>,
+    /// The fastest foot's speed, m/s, in the sample interval in which the
+    /// ball first moved faster than [`KICK_SPEED`] and the
+    /// [`FOOT_WINDOW`] before it (the kicking foot at its contact; 0 before
+    /// a kick or without foot samples).
+    pub foot_speed: f64,
+    /// The previous foot sample: time and the feet's centres.
+    previous_feet: Option<(f64, [[f64; 3]; 2])>,
+    /// The fastest foot's speed in the latest intervals, newest last.
+    recent_foot: [f64; FOOT_WINDOW + 1],
+    kicked: bool,
 }
 
 impl KickTrack {
@@ -131,7 +154,32 @@ impl KickTrack {
             max_ball_z: 0.0,
             launch_speed: 0.0,
             previous: None,
+            foot_speed: 0.0,
+            previous_feet: None,
+            recent_foot: [0.0; FOOT_WINDOW + 1],
+            kicked: false,
         }
+    }
+
+    /// Takes the feet's centres at `time` (call before [`Self::sample`] of
+    /// the same time); anything but two feet is ignored.
+    pub fn sample_feet(&mut self, time: f64, feet: &[[f64; 3]]) {
+        let [a, b] = feet else {
+            return;
+        };
+        let now = [*a, *b];
+        let mut speed = 0.0f64;
+        if let Some((tp, p)) = self.previous_feet {
+            if time > tp {
+                for (f, q) in now.iter().zip(p.iter()) {
+                    let d = (f[0] - q[0]).hypot(f[1] - q[1]).hypot(f[2] - q[2]);
+                    speed = speed.max(d / (time - tp));
+                }
+            }
+        }
+        self.previous_feet = Some((time, now));
+        self.recent_foot.rotate_left(1);
+        self.recent_foot[FOOT_WINDOW] = speed;
     }
 
     /// Takes one sample: game time, ball centre, torso height. Returns
@@ -148,7 +196,12 @@ impl KickTrack {
         if let Some((tp, p)) = self.previous {
             if time > tp {
                 let d = (ball[0] - p[0]).hypot(ball[1] - p[1]).hypot(ball[2] - p[2]);
-                self.launch_speed = self.launch_speed.max(d / (time - tp));
+                let v = d / (time - tp);
+                self.launch_speed = self.launch_speed.max(v);
+                if !self.kicked && v > KICK_SPEED {
+                    self.kicked = true;
+                    self.foot_speed = self.recent_foot.iter().copied().fold(0.0, f64::max);
+                }
             }
         }
         self.previous = Some((time, ball));
@@ -224,8 +277,15 @@ impl RobotTrack for KickTrack {
             torso = ?[robot.position.x, robot.position.y, robot.position.z],
             up = ?[robot.up.x, robot.up.y],
             ball = ?[ball.x, ball.y, ball.z],
+            feet = ?s
+                .feet
+                .iter()
+                .map(|(left, f)| (*left, [f.x, f.y, f.z]))
+                .collect::<Vec<_>>(),
             "kick bench"
         );
+        let feet: Vec<[f64; 3]> = s.feet.iter().map(|(_, f)| [f.x, f.y, f.z]).collect();
+        self.sample_feet(s.time, &feet);
         self.sample(s.time, [ball.x, ball.y, ball.z], robot.position.z)
     }
 
@@ -245,6 +305,7 @@ impl RobotTrack for KickTrack {
             self.max_ball_z,
             self.roll.unwrap_or(f64::NAN),
             self.launch_speed,
+            self.foot_speed,
         ]
     }
 }
@@ -322,6 +383,7 @@ impl RobotBench for KickBench {
             "median_contact_s": median(col(3)),
             "falls": col(4).sum::<f64>(),
             "median_launch_mps": median(col(7)),
+            "median_foot_mps": median(col(8)),
         })
     }
 
@@ -370,7 +432,8 @@ impl RobotBench for KickBench {
         let f = |k: &str| s[k].as_f64().map_or("-".to_owned(), |v| format!("{v:.2}"));
         Some(format!(
             "type {} {}: mean travel {} m, median {} m, median |direction error| {} deg, \
-             median |distance error| {} m, median contact {} s, falls {}, median launch {} m/s",
+             median |distance error| {} m, median contact {} s, falls {}, median launch {} m/s, \
+             median foot speed at the kick {} m/s",
             self.robot_type,
             s["kick"].as_str().unwrap_or("?"),
             f("mean_travel_m"),
@@ -380,6 +443,7 @@ impl RobotBench for KickBench {
             f("median_contact_s"),
             f("falls"),
             f("median_launch_mps"),
+            f("median_foot_mps"),
         ))
     }
 }
@@ -516,6 +580,44 @@ mod tests {
         }
         assert!((t.contact.unwrap() - 0.04).abs() < 1e-9, "{:?}", t.contact);
         assert!((t.launch_speed - 3.0).abs() < 1e-9, "{}", t.launch_speed);
+    }
+
+    /// The foot speed is the kicking foot's in the kick's interval and the
+    /// few before it: not its later swing, not the approach's steps long
+    /// before, and 0 with no kick or without feet.
+    #[test]
+    fn foot_speed_is_the_kicking_foots_at_the_kick() {
+        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
+        let (mut ball, mut foot, mut time) = (0.0, -0.2, 0.0);
+        for k in 0..60 {
+            // a step at 1.5 m/s early (k 2..4), the strike at 2.5 m/s
+            // (k 20..23) into the ball (kicked at 5 m/s from k 23), then the
+            // foot swings on faster (4 m/s, k 24..26) after the contact
+            let vf = match k {
+                2..=4 => 1.5,
+                20..=23 => 2.5,
+                24..=26 => 4.0,
+                _ => 0.0,
+            };
+            let vb = if k >= 23 {
+                5.0 * 0.97f64.powi(k - 23)
+            } else {
+                0.0
+            };
+            foot += vf * 0.04;
+            ball += vb * 0.04;
+            time += 0.04;
+            t.sample_feet(time, &[[foot, 0.05, 0.02], [-0.2, -0.05, 0.02]]);
+            t.sample(time, [ball, 0.0, BALL_Z], 0.36);
+        }
+        assert!((t.foot_speed - 2.5).abs() < 1e-9, "{}", t.foot_speed);
+        let mut none = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
+        for k in 1..30 {
+            let time = f64::from(k) * 0.04;
+            none.sample_feet(time, &[[time, 0.05, 0.02]]);
+            none.sample(time, [f64::from(k) * 0.1, 0.0, BALL_Z], 0.36);
+        }
+        assert_eq!(none.foot_speed, 0.0);
     }
 
     #[test]

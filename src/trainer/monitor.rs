@@ -157,6 +157,9 @@ pub struct Snapshot {
     /// Ball centre, global, m.
     pub ball: Option<Vector3<f64>>,
     pub agents: Vec<AgentPose>,
+    /// Every robot's foot body centres, global, m, and whether each is a
+    /// left foot (for skill benches with one robot: the kick's foot speed).
+    pub feet: Vec<(bool, Vector3<f64>)>,
     /// Fouls first reported by this message.
     pub new_fouls: Vec<Foul>,
 }
@@ -339,6 +342,7 @@ impl MonitorState {
             team_right: self.team_right.clone(),
             ball: self.scene.ball(),
             agents,
+            feet: self.scene.feet(),
             new_fouls,
         }
     }

@@ -30,6 +30,10 @@ const MAX_DEPTH: usize = 64;
 /// The ball mesh (protocol.md §9).
 pub const BALL_MESH: &[u8] = b"models/soccerball.obj";
 
+/// The foot meshes, left and right (`rsg/agent/nao/naoleg.rsg`): each is
+/// loaded directly under its foot body's transform.
+pub const FOOT_MESHES: [&[u8]; 2] = [b"models/lfoot.obj", b"models/rfoot.obj"];
+
 /// Why an update could not be applied.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SceneError {
@@ -58,6 +62,8 @@ enum Tag {
     None,
     Ball,
     Torso(AgentTag),
+    /// A foot mesh (`models/lfoot.obj`, `models/rfoot.obj`): left or not.
+    Foot(bool),
 }
 
 #[derive(Debug, Clone)]
@@ -83,6 +89,8 @@ pub struct SceneGraph {
     nodes: Vec<Node>,
     ball: Option<usize>,
     torsos: Vec<TorsoRef>,
+    /// Foot body transforms and whether each is a left foot.
+    feet: Vec<(usize, bool)>,
     /// Whether a full update has been applied and no diff failed since.
     valid: bool,
 }
@@ -198,6 +206,9 @@ fn tag_of_mesh(mesh: &[u8], materials: &[&[u8]]) -> Tag {
     if mesh == BALL_MESH {
         return Tag::Ball;
     }
+    if mesh == FOOT_MESHES[0] || mesh == FOOT_MESHES[1] {
+        return Tag::Foot(mesh == FOOT_MESHES[0]);
+    }
     let is_torso = mesh.starts_with(b"models/naobody") && mesh.ends_with(b".obj");
     if !is_torso {
         return Tag::None;
@@ -255,6 +266,7 @@ impl SceneGraph {
         self.nodes.clear();
         self.ball = None;
         self.torsos.clear();
+        self.feet.clear();
         self.nodes.push(Node {
             parent: 0,
             children: Vec::new(),
@@ -329,6 +341,7 @@ impl SceneGraph {
     fn index(&mut self) {
         self.ball = None;
         self.torsos.clear();
+        self.feet.clear();
         for n in &mut self.nodes {
             n.tracked = false;
         }
@@ -340,6 +353,15 @@ impl SceneGraph {
                 Tag::None => continue,
                 // the ball's transform is the mesh's parent
                 Tag::Ball => (self.nodes[id].parent, None),
+                Tag::Foot(left) => {
+                    let target = self.nodes[id].parent;
+                    if target == 0 {
+                        continue;
+                    }
+                    self.feet.push((target, left));
+                    self.track(target);
+                    continue;
+                }
                 // mesh <- fixed mesh rotation <- the torso body transform
                 Tag::Torso(t) => {
                     let mesh_trf = self.nodes[id].parent;
@@ -357,11 +379,16 @@ impl SceneGraph {
                 }
                 Some(tag) => self.torsos.push(TorsoRef { node: target, tag }),
             }
-            let mut k = target;
-            while k != 0 && !self.nodes[k].tracked {
-                self.nodes[k].tracked = true;
-                k = self.nodes[k].parent;
-            }
+            self.track(target);
+        }
+    }
+
+    /// Marks the path from the root to `node` tracked.
+    fn track(&mut self, node: usize) {
+        let mut k = node;
+        while k != 0 && !self.nodes[k].tracked {
+            self.nodes[k].tracked = true;
+            k = self.nodes[k].parent;
         }
     }
 
@@ -453,6 +480,21 @@ impl SceneGraph {
         Some(Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]))
     }
 
+    /// Every foot's body centre in global coordinates, and whether it is a
+    /// left foot (all robots'; for skill benches with one robot).
+    pub fn feet(&self) -> Vec<(bool, Vector3<f64>)> {
+        if !self.valid {
+            return Vec::new();
+        }
+        self.feet
+            .iter()
+            .filter_map(|&(node, left)| {
+                let m = self.world(node)?;
+                Some((left, Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)])))
+            })
+            .collect()
+    }
+
     /// The torsos found by the last full update.
     pub fn torsos(&self) -> &[TorsoRef] {
         if self.valid {
@@ -476,6 +518,33 @@ mod tests {
         let mut g = SceneGraph::new();
         g.apply_full(&mut Cursor::new(FULL)).unwrap();
         g
+    }
+
+    /// Foot meshes sit directly under their body transforms: both feet are
+    /// found, told left from right, placed in global coordinates and kept
+    /// up to date by difference updates (a node that is not a foot is not).
+    #[test]
+    fn feet_are_found_and_tracked() {
+        let full = b"((nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 1 2 0 1)\
+(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0.1 0.05 0.02 1)(nd StaticMesh (load models/lfoot.obj)))\
+(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0.1 -0.05 0.02 1)(nd StaticMesh (load models/rfoot.obj)))\
+(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0.3 0 0.1 1)(nd StaticMesh (load models/lthigh.obj)))))";
+        let mut g = SceneGraph::new();
+        g.apply_full(&mut Cursor::new(full)).unwrap();
+        let feet = g.feet();
+        assert_eq!(feet.len(), 2);
+        assert_eq!(feet[0], (true, Vector3::new(1.1, 2.05, 0.02)));
+        assert_eq!(feet[1], (false, Vector3::new(1.1, 1.95, 0.02)));
+        let diff = b"((nd (nd (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0.2 0.05 0.03 1)) (nd) (nd)))";
+        g.apply_diff(&mut Cursor::new(diff)).unwrap();
+        let feet = g.feet();
+        assert!(
+            (feet[0].1 - Vector3::new(1.2, 2.05, 0.03)).norm() < 1e-12,
+            "{feet:?}"
+        );
+        assert_eq!(feet[1], (false, Vector3::new(1.1, 1.95, 0.02)));
+        g.invalidate();
+        assert!(g.feet().is_empty());
     }
 
     #[test]
