@@ -100,6 +100,8 @@ pub const KICK_SPEED: f64 = 1.0;
 /// Sample intervals before the kick's first one searched for the foot's
 /// peak speed (the monitor samples every 0.04 s: 0.12 s).
 const FOOT_WINDOW: usize = 3;
+/// Foot bodies a sample may hold (type 4: two feet and two toes).
+const MAX_FEET: usize = 4;
 
 /// One kick trial, measured from monitor samples (global frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,8 +132,8 @@ pub struct KickTrack {
     /// [`FOOT_WINDOW`] before it (the kicking foot at its contact; 0 before
     /// a kick or without foot samples).
     pub foot_speed: f64,
-    /// The previous foot sample: time and the feet's centres.
-    previous_feet: Option<(f64, [[f64; 3]; 2])>,
+    /// The previous foot sample: time, the feet's centres and their count.
+    previous_feet: Option<(f64, [[f64; 3]; MAX_FEET], usize)>,
     /// The fastest foot's speed in the latest intervals, newest last.
     recent_foot: [f64; FOOT_WINDOW + 1],
     kicked: bool,
@@ -161,23 +163,24 @@ impl KickTrack {
         }
     }
 
-    /// Takes the feet's centres at `time` (call before [`Self::sample`] of
-    /// the same time); anything but two feet is ignored.
+    /// Takes the foot bodies' centres at `time` (call before
+    /// [`Self::sample`] of the same time): two feet, or four on type 4
+    /// (whose foot and toe load the same mesh); more than [`MAX_FEET`] are
+    /// ignored, and a count unlike the previous sample's gives no speed.
     pub fn sample_feet(&mut self, time: f64, feet: &[[f64; 3]]) {
-        let [a, b] = feet else {
-            return;
-        };
-        let now = [*a, *b];
+        let n = feet.len().min(MAX_FEET);
+        let mut now = [[0.0; 3]; MAX_FEET];
+        now[..n].copy_from_slice(&feet[..n]);
         let mut speed = 0.0f64;
-        if let Some((tp, p)) = self.previous_feet {
-            if time > tp {
-                for (f, q) in now.iter().zip(p.iter()) {
+        if let Some((tp, p, m)) = self.previous_feet {
+            if time > tp && m == n {
+                for (f, q) in now[..n].iter().zip(p.iter()) {
                     let d = (f[0] - q[0]).hypot(f[1] - q[1]).hypot(f[2] - q[2]);
                     speed = speed.max(d / (time - tp));
                 }
             }
         }
-        self.previous_feet = Some((time, now));
+        self.previous_feet = Some((time, now, n));
         self.recent_foot.rotate_left(1);
         self.recent_foot[FOOT_WINDOW] = speed;
     }
@@ -587,34 +590,49 @@ mod tests {
     /// before, and 0 with no kick or without feet.
     #[test]
     fn foot_speed_is_the_kicking_foots_at_the_kick() {
-        let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
-        let (mut ball, mut foot, mut time) = (0.0, -0.2, 0.0);
-        for k in 0..60 {
-            // a step at 1.5 m/s early (k 2..4), the strike at 2.5 m/s
-            // (k 20..23) into the ball (kicked at 5 m/s from k 23), then the
-            // foot swings on faster (4 m/s, k 24..26) after the contact
-            let vf = match k {
-                2..=4 => 1.5,
-                20..=23 => 2.5,
-                24..=26 => 4.0,
-                _ => 0.0,
-            };
-            let vb = if k >= 23 {
-                5.0 * 0.97f64.powi(k - 23)
-            } else {
-                0.0
-            };
-            foot += vf * 0.04;
-            ball += vb * 0.04;
-            time += 0.04;
-            t.sample_feet(time, &[[foot, 0.05, 0.02], [-0.2, -0.05, 0.02]]);
-            t.sample(time, [ball, 0.0, BALL_Z], 0.36);
+        // two feet, and type 4's four (foot and toe bodies)
+        for four in [false, true] {
+            let mut t = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
+            let (mut ball, mut foot, mut time) = (0.0, -0.2, 0.0);
+            for k in 0..60 {
+                // a step at 1.5 m/s early (k 2..4), the strike at 2.5 m/s
+                // (k 20..23) into the ball (kicked at 5 m/s from k 23), then
+                // the foot swings on faster (4 m/s, k 24..26) after the contact
+                let vf = match k {
+                    2..=4 => 1.5,
+                    20..=23 => 2.5,
+                    24..=26 => 4.0,
+                    _ => 0.0,
+                };
+                let vb = if k >= 23 {
+                    5.0 * 0.97f64.powi(k - 23)
+                } else {
+                    0.0
+                };
+                foot += vf * 0.04;
+                ball += vb * 0.04;
+                time += 0.04;
+                let feet = [
+                    [foot, 0.05, 0.02],
+                    [-0.2, -0.05, 0.02],
+                    [foot + 0.1, 0.05, 0.02],
+                    [-0.1, -0.05, 0.02],
+                ];
+                t.sample_feet(time, &feet[..if four { 4 } else { 2 }]);
+                t.sample(time, [ball, 0.0, BALL_Z], 0.36);
+            }
+            assert!(
+                (t.foot_speed - 2.5).abs() < 1e-9,
+                "{four}: {}",
+                t.foot_speed
+            );
         }
-        assert!((t.foot_speed - 2.5).abs() < 1e-9, "{}", t.foot_speed);
         let mut none = KickTrack::new([0.0, 0.0], 0.0, None, 20.0);
         for k in 1..30 {
             let time = f64::from(k) * 0.04;
-            none.sample_feet(time, &[[time, 0.05, 0.02]]);
+            // the feet's count changes every sample: no speed is taken
+            let feet = [[time, 0.05, 0.02], [0.0; 3], [0.0; 3]];
+            none.sample_feet(time, &feet[..1 + (k as usize % 2)]);
             none.sample(time, [f64::from(k) * 0.1, 0.0, BALL_Z], 0.36);
         }
         assert_eq!(none.foot_speed, 0.0);
