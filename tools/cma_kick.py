@@ -8,6 +8,7 @@ params/kick.toml) and is scored by N kicks:
 
   fitness = mean travel + HEIGHT_GAIN (--height-gain, 5) * mean max ball height
             + --launch-gain (0) * mean launch speed (the bench's launch_mps)
+            + --foot-gain (0) * median foot speed at the kick (foot_mps)
             - FALL_PENALTY (--fall-penalty, 6 m) * falls / N
             - --dir-weight (0.1) * median |direction error|
 
@@ -82,7 +83,7 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
 
 
 def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, dir_weight=0.1,
-          launch_gain=0.0, use_median=False):
+          launch_gain=0.0, use_median=False, foot_gain=0.0):
     rows = report["rows"]
     launch = [r["values"][7] for r in rows if len(r["values"]) > 7]
     travel = [r["values"][0] for r in rows]
@@ -95,6 +96,9 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     typical = statistics.median(travel) if travel and use_median else mean
     f = typical + height_gain * sum(height) / n - fall_penalty * falls / max(trials, 1) - dir_weight * d
     f += launch_gain * sum(launch) / max(len(launch), 1)
+    foot = [r["values"][8] for r in rows if len(r["values"]) > 8]
+    if foot and foot_gain:
+        f += foot_gain * statistics.median(foot)
     return f, mean, falls, max(height, default=0.0)
 
 
@@ -129,6 +133,9 @@ def main():
     a.add_argument("--launch-gain", type=float, default=0.0,
                    help="score per m/s of mean launch speed (the bench's launch_mps: the kick's "
                         "own speed, less noisy than the travel)")
+    a.add_argument("--foot-gain", type=float, default=0.0,
+                   help="score per m/s of the median foot speed at the kick (the bench's foot_mps: "
+                        "with a large gain and no fall penalty, how fast the motion can swing the foot)")
     a.add_argument("--dir-weight", type=float, default=0.1,
                    help="score lost per degree of median direction error")
     a.add_argument("--kind", default="chamber", choices=sorted(gen.KINDS),
@@ -157,7 +164,7 @@ def main():
                            for c, v in zip(report["columns"], r["values"])))
         print("score %.3f mean %.3f falls %d max_z %.3f" % score(
             report, args.trials, args.height_gain, args.fall_penalty, args.dir_weight,
-            args.launch_gain, args.median))
+            args.launch_gain, args.median, args.foot_gain))
         return
     # search in [0, 1] per free coordinate
     names = knames + BALL
@@ -181,7 +188,8 @@ def main():
         try:
             out = run(nao3d, args, folder, x, base)
             r = score(json.loads(out.strip().splitlines()[-1]), args.trials, args.height_gain,
-                      args.fall_penalty, args.dir_weight, args.launch_gain, args.median)
+                      args.fall_penalty, args.dir_weight, args.launch_gain, args.median,
+                      args.foot_gain)
         except Exception as e:  # a failed run scores as the worst
             print("failed:", e, file=sys.stderr)
             failures += 1
