@@ -129,7 +129,7 @@ pub struct KickTrack {
     previous: Option<(f64, [f64; 3])>,
     /// The fastest foot's speed, m/s, in the sample interval in which the
     /// ball first moved faster than [`KICK_SPEED`] and the
-    /// [`FOOT_WINDOW`] before it (the kicking foot at its contact; 0 before
+    /// `FOOT_WINDOW` before it (the kicking foot at its contact; 0 before
     /// a kick or without foot samples).
     pub foot_speed: f64,
     /// The previous foot sample: time, the feet's centres and their count.
@@ -165,7 +165,7 @@ impl KickTrack {
 
     /// Takes the foot bodies' centres at `time` (call before
     /// [`Self::sample`] of the same time): two feet, or four on type 4
-    /// (whose foot and toe load the same mesh); more than [`MAX_FEET`] are
+    /// (whose foot and toe load the same mesh); more than `MAX_FEET` are
     /// ignored, and a count unlike the previous sample's gives no speed.
     pub fn sample_feet(&mut self, time: f64, feet: &[[f64; 3]]) {
         let n = feet.len().min(MAX_FEET);
