@@ -34,27 +34,29 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
 
-def read_default(text, fields):
-    """The start values of `fields` in the file's [default] block."""
-    block = text.split('\n[default]', 1)[1].split('\n[', 1)[0]
+def read_default(text, fields, table='default'):
+    """The start values of `fields` in the file's [table] block."""
+    if f'\n[{table}]' not in text:
+        raise SystemExit(f'no [{table}] block')
+    block = text.split(f'\n[{table}]', 1)[1].split('\n[', 1)[0]
     values = []
     for name in fields:
         m = re.search(rf'^{re.escape(name)}\s*=\s*(\S+)', block, re.M)
         if not m:
-            raise SystemExit(f'[default] has no field {name}')
+            raise SystemExit(f'[{table}] has no field {name}')
         values.append(float(m.group(1)))
     return values
 
 
-def write_sample(text, fields, values, path):
-    """The start file with the [default] fields set to `values`."""
-    head, rest = text.split('\n[default]', 1)
+def write_sample(text, fields, values, path, table='default'):
+    """The start file with the [table] fields set to `values`."""
+    head, rest = text.split(f'\n[{table}]', 1)
     block, sep, tail = rest.partition('\n[')
     for name, v in zip(fields, values):
         block = re.sub(rf'^({re.escape(name)}\s*=\s*)\S+', lambda m: m.group(1) + repr(float(v)), block,
                        count=1, flags=re.M)
     with open(path, 'w') as f:
-        f.write(head + '\n[default]' + block + sep + tail)
+        f.write(head + f'\n[{table}]' + block + sep + tail)
 
 
 def data_dir(args, path):
@@ -147,13 +149,18 @@ def main():
     ap.add_argument('--joint-speed-example', default=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..',
                                                                   'target', 'release', 'examples', 'walk_joint_speed'))
     ap.add_argument('--trial-arg', action='append', default=[], help='extra argument for nao3d bench walk')
+    ap.add_argument('--table', default='default', help='the block whose fields are tuned, e.g. type.4.fast '
+                    '(a type\'s speed-scheduled fast gait)')
+    ap.add_argument('--bound', action='append', default=[], help='NAME:LO:HI, a field kept within [LO, HI] '
+                    '(repeat)')
     args = ap.parse_args()
     args.case = args.case or ['forward:0:10']
     import cma
     fields = [f.split(':')[0] for f in args.field]
     scales = [float(f.split(':')[1]) for f in args.field]
     text = open(args.start).read()
-    x0 = read_default(text, fields)
+    x0 = read_default(text, fields, args.table)
+    bounds = {b.split(':')[0]: (float(b.split(':')[1]), float(b.split(':')[2])) for b in args.bound}
     os.makedirs(args.out, exist_ok=True)
     opts = {'seed': args.seed, 'maxiter': args.generations, 'verbose': -9}
     if args.popsize:
@@ -168,8 +175,9 @@ def main():
         paths, values = [], []
         for k, z in enumerate(zs):
             v = [a + s * d for a, s, d in zip(x0, scales, z)]
+            v = [min(max(x, bounds[n][0]), bounds[n][1]) if n in bounds else x for n, x in zip(fields, v)]
             path = os.path.join(args.out, f'gen{gen:04d}-{k:02d}.toml')
-            write_sample(text, fields, v, path)
+            write_sample(text, fields, v, path, args.table)
             paths.append(path)
             values.append(v)
         scores = list(pool.map(lambda p: score(args, p), paths))
@@ -178,7 +186,7 @@ def main():
                                   'per_case': per_type, 'values': dict(zip(fields, v)), 'file': path}) + '\n')
             if best is None or fit > best[0]:
                 best = (fit, path)
-                write_sample(text, fields, v, os.path.join(args.out, 'best.toml'))
+                write_sample(text, fields, v, os.path.join(args.out, 'best.toml'), args.table)
         log.flush()
         print(f'gen {gen}: best of generation {max(s[0] for s in scores):.3f}, '
               f'falls {sum(s[1] for s in scores)}, best {best[0]:.3f} ({best[1]})', flush=True)

@@ -10,6 +10,7 @@
 //! The engine knows nothing of sockets or the agent loop: a request and the
 //! cycle time in, foot poses out.
 
+use std::borrow::Cow;
 use std::collections::VecDeque;
 
 use nalgebra::{Isometry2, Isometry3, Point2, Translation3, UnitQuaternion, Vector2, Vector3};
@@ -52,6 +53,10 @@ struct PlannedStep {
     zmp_to: Vector2<f64>,
     /// Cycles the step lasts.
     cycles: usize,
+    /// The swing foot's highest point and its speed profile's ramp (the
+    /// gait's at the step's own speed: [`WalkParameters::at_speed`]).
+    lift: f64,
+    ramp: f64,
 }
 
 impl PlannedStep {
@@ -276,7 +281,7 @@ impl WalkEngine {
         let foot = a.step.swing()?;
         Some((
             foot,
-            lerp_pose(&a.liftoff, &a.step.target, self.swing_phase(a.k)),
+            lerp_pose(&a.liftoff, &a.step.target, self.swing_phase(&a.step, a.k)),
         ))
     }
 
@@ -284,26 +289,39 @@ impl WalkEngine {
     /// forward length blended into the one under way by its phase, over
     /// the step duration (continuous, so the lean changes smoothly).
     pub fn step_speed(&self) -> f64 {
-        let duration = self.step_cycles as f64 * self.preview.dt();
         let length = match self.current {
             Some(a) if a.step.swing().is_some() => {
-                let u = self.swing_phase(a.k);
+                let u = self.swing_phase(&a.step, a.k);
                 self.last_forward + u * (a.step.forward - self.last_forward)
             }
             _ => self.last_forward,
         };
-        length / duration
+        length / self.step_time()
+    }
+
+    /// The parameters now: the gait at the current step speed, the fast
+    /// gait blended in ([`WalkParameters::at_speed`]); the feedback gains
+    /// and leg speed limit of the skill come from here.
+    pub fn gait(&self) -> Cow<'_, WalkParameters> {
+        self.params.at_speed(self.step_speed())
+    }
+
+    /// A step's duration, s.
+    fn step_time(&self) -> f64 {
+        self.step_cycles as f64 * self.preview.dt()
+    }
+
+    /// The gait's parameters for a step of forward length `forward`.
+    fn at_length(&self, forward: f64) -> Cow<'_, WalkParameters> {
+        self.params.at_speed(forward / self.step_time())
     }
 
     fn single_support_cycles(&self) -> usize {
         self.step_cycles - self.double_support_cycles
     }
 
-    fn swing_phase(&self, k: usize) -> f64 {
-        swing_progress(
-            k as f64 / self.single_support_cycles() as f64,
-            self.params.swing_ramp,
-        )
+    fn swing_phase(&self, step: &PlannedStep, k: usize) -> f64 {
+        swing_progress(k as f64 / self.single_support_cycles() as f64, step.ramp)
     }
 
     fn foot(&self, f: Foot) -> Isometry2<f64> {
@@ -334,7 +352,9 @@ impl WalkEngine {
         (a.translation.vector + b.translation.vector) / 2.0
     }
 
-    /// Where `swing` lands next, in the walk frame, and its forward length.
+    /// Where `swing` lands next, in the walk frame, and its forward length
+    /// (the speed limits and the step change limit the gait's at the speed
+    /// of the step before, of length `forward`).
     fn next_foothold(
         &self,
         swing: Foot,
@@ -344,7 +364,7 @@ impl WalkEngine {
         right: &Isometry2<f64>,
     ) -> (Isometry2<f64>, f64) {
         let support_pose = if swing == Foot::Left { right } else { left };
-        let (relative, fw) = step_target(&self.params, swing, command, forward);
+        let (relative, fw) = step_target(&self.at_length(forward), swing, command, forward);
         (support_pose * relative, fw)
     }
 
@@ -359,6 +379,8 @@ impl WalkEngine {
         last_zmp: &mut Vector2<f64>,
     ) {
         let zmp_to = self.zmp_on(swing, &target);
+        let gait = self.at_length(forward);
+        let (lift, ramp) = (gait.foot_lift, gait.swing_ramp);
         self.plan.push_back(PlannedStep {
             kind: StepKind::Swing(swing),
             target,
@@ -366,6 +388,8 @@ impl WalkEngine {
             zmp_from: *last_zmp,
             zmp_to,
             cycles: self.step_cycles,
+            lift,
+            ramp,
         });
         match swing {
             Foot::Left => *left = target,
@@ -423,6 +447,8 @@ impl WalkEngine {
                             zmp_from: last_zmp,
                             zmp_to: to,
                             cycles: self.start_shift_cycles,
+                            lift: 0.0,
+                            ramp: 0.0,
                         });
                         f
                     }
@@ -463,6 +489,8 @@ impl WalkEngine {
                         zmp_from: last_zmp,
                         zmp_to: Self::midpoint(&left, &right),
                         cycles: self.shift_cycles,
+                        lift: 0.0,
+                        ramp: 0.0,
                     });
                 }
             }
@@ -623,10 +651,9 @@ impl WalkEngine {
                 let phase = a.k as f64 / ss as f64;
                 if a.k <= ss {
                     support = Some(f.other());
-                    swing_lift =
-                        self.params.foot_lift * (std::f64::consts::PI * phase.min(1.0)).sin();
+                    swing_lift = a.step.lift * (std::f64::consts::PI * phase.min(1.0)).sin();
                 }
-                let u = swing_progress(phase, self.params.swing_ramp);
+                let u = swing_progress(phase, a.step.ramp);
                 swing_pose = Some((f, lerp_pose(&a.liftoff, &a.step.target, u)));
             }
             if a.k >= a.step.cycles {
@@ -660,12 +687,12 @@ impl WalkEngine {
         // torso over the CoM, heading between the feet, leaning with the
         // forward speed of the steps
         let yaw = mean_yaw(&left2, &right2);
-        let pitch_deg =
-            self.params.torso_pitch_deg + self.params.torso_pitch_deg_per_mps * self.step_speed();
-        let torso_ground = Isometry2::new(self.com(), yaw)
-            * Isometry2::translation(self.params.torso_offset_x, 0.0);
-        let torso_height = self.params.torso_height
-            + self.params.torso_height_per_mps * self.step_speed().max(0.0);
+        let speed = self.step_speed();
+        let gait = self.params.at_speed(speed);
+        let pitch_deg = gait.torso_pitch_deg + gait.torso_pitch_deg_per_mps * speed;
+        let torso_ground =
+            Isometry2::new(self.com(), yaw) * Isometry2::translation(gait.torso_offset_x, 0.0);
+        let torso_height = gait.torso_height + gait.torso_height_per_mps * speed.max(0.0);
         let torso = Isometry3::from_parts(
             Translation3::new(
                 torso_ground.translation.x,
@@ -686,7 +713,7 @@ impl WalkEngine {
 
         // arms swing against the opposite foot's advance
         let in_torso = |p: &Isometry2<f64>| (torso_ground.inverse() * p).translation.x;
-        let gain = self.params.arm_swing_deg_per_m.to_radians();
+        let gain = gait.arm_swing_deg_per_m.to_radians();
         let left_arm_swing = -gain * in_torso(&right2);
         let right_arm_swing = -gain * in_torso(&left2);
 
@@ -777,6 +804,36 @@ mod tests {
                 ..Default::default()
             };
             assert_lipm(&walk_supported(&mut e, cmd, 600, 40), z_c, 40);
+        }
+    }
+
+    /// Through the fast gait's blend and past it (type 4's base set with
+    /// a fast gait of longer, lower, quicker-ramped steps from 0.7 m/s):
+    /// the CoM still obeys the LIPM and the ZMP stays in the support
+    /// polygon once under way, at the full command and at speeds within
+    /// the blend.
+    #[test]
+    fn across_the_fast_gait_blend_the_com_obeys_the_lipm_with_the_zmp_supported() {
+        let t = RobotType::new(4).unwrap();
+        let mut p = WalkParameterSet::builtin().for_type(t).clone();
+        p.fast = crate::skills::walk::parameters::FastGait {
+            from_speed: 0.7,
+            to_speed: 1.0,
+            max_forward: Some(1.25),
+            max_step_change: Some(0.025),
+            foot_lift: Some(0.027),
+            swing_ramp: Some(0.35),
+            ..Default::default()
+        };
+        p.validate().unwrap();
+        for (v, past) in [(0.8, 0.7), (10.0, 1.2)] {
+            let mut e = WalkEngine::new(p.clone(), DT);
+            let cmd = WalkCommand {
+                forward: v,
+                ..Default::default()
+            };
+            assert_lipm(&walk_supported(&mut e, cmd, 600, 40), p.com_height, 40);
+            assert!(e.step_speed() > past, "{v}: {}", e.step_speed());
         }
     }
 

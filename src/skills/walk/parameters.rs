@@ -2,6 +2,7 @@
 //! `params/walk.toml` (with per-robot-type overrides) so that an optimizer
 //! can rewrite it. Unknown fields are errors.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -129,6 +130,94 @@ pub struct WalkParameters {
     pub preview_horizon: f64,
     /// Preview controller's jerk weight relative to the ZMP error weight.
     pub preview_jerk_weight: f64,
+    /// The fast gait, blended in above a forward step speed
+    /// ([`FastGait`]); absent: none.
+    #[serde(default)]
+    pub fast: FastGait,
+}
+
+/// A speed-scheduled fast gait: fields that take other values at a high
+/// forward step speed, blended in linearly from `from_speed` (the blend's
+/// weight 0) to `to_speed` (weight 1) of the forward step speed (the
+/// engine's `step_speed`: a step's forward length over its duration). At
+/// or below `from_speed` the walk is the base gait's bit for bit, so a
+/// set tuned for sprinting does not change standing, the slow approach to
+/// a ball or the stop before a kick (a fast set for type 4 walked 0.84 m/s
+/// but made its kicks fall 1-12 in 20 from its slow walking, live
+/// 2026-12-13). Absent fields keep the base value at every speed.
+///
+/// Per-step fields (`max_forward`, `max_step_change` from the previous
+/// step's speed; `foot_lift`, `swing_ramp` from the step's own) are fixed
+/// when a step is planned, the others follow the step speed every cycle.
+/// None of them moves the ZMP reference (the footholds and ZMP offsets
+/// do), so the planned CoM obeys the LIPM across the blend.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FastGait {
+    /// Forward step speed where the blend starts, m/s.
+    #[serde(default)]
+    pub from_speed: f64,
+    /// Forward step speed where the fast values hold fully, m/s (above
+    /// `from_speed`; 0 or absent: no fast gait).
+    #[serde(default)]
+    pub to_speed: f64,
+    pub max_forward: Option<f64>,
+    pub max_step_change: Option<f64>,
+    pub foot_lift: Option<f64>,
+    pub swing_ramp: Option<f64>,
+    pub leg_speed_fraction: Option<f64>,
+    pub torso_pitch_deg_per_mps: Option<f64>,
+    pub torso_height_per_mps: Option<f64>,
+    pub tilt_ankle_pitch_gain: Option<f64>,
+    pub tilt_hip_pitch_gain: Option<f64>,
+    pub gyro_ankle_pitch_gain: Option<f64>,
+    pub arm_swing_deg_per_m: Option<f64>,
+}
+
+impl FastGait {
+    /// Whether a fast gait is given.
+    pub fn is_on(&self) -> bool {
+        self.to_speed > 0.0
+    }
+
+    /// The fast values, in [`WalkParameters::fast_fields_mut`]' order.
+    fn values(&self) -> [Option<f64>; 11] {
+        [
+            self.max_forward,
+            self.max_step_change,
+            self.foot_lift,
+            self.swing_ramp,
+            self.leg_speed_fraction,
+            self.torso_pitch_deg_per_mps,
+            self.torso_height_per_mps,
+            self.tilt_ankle_pitch_gain,
+            self.tilt_hip_pitch_gain,
+            self.gyro_ankle_pitch_gain,
+            self.arm_swing_deg_per_m,
+        ]
+    }
+
+    /// The blend's weight at forward step speed `speed`, m/s: 0 at or
+    /// below `from_speed` (and for a bad speed), 1 at or above `to_speed`,
+    /// linear between.
+    pub fn weight(&self, speed: f64) -> f64 {
+        if !self.is_on() || speed.is_nan() || speed <= self.from_speed {
+            0.0
+        } else if speed >= self.to_speed {
+            1.0
+        } else {
+            (speed - self.from_speed) / (self.to_speed - self.from_speed)
+        }
+    }
+}
+
+/// `base` moved toward `fast` by `w` in [0, 1]; exactly `fast` at 1.
+fn blend(base: f64, fast: Option<f64>, w: f64) -> f64 {
+    match fast {
+        Some(f) if w >= 1.0 => f,
+        Some(f) => base + w * (f - base),
+        None => base,
+    }
 }
 
 /// The walk parameters of all five types.
@@ -167,8 +256,71 @@ impl WalkParameterSet {
 }
 
 impl WalkParameters {
+    /// The parameters at forward step speed `speed`, m/s: these, borrowed,
+    /// at or below the fast gait's `from_speed`; else with the fast gait's
+    /// fields blended in ([`FastGait`]).
+    pub fn at_speed(&self, speed: f64) -> Cow<'_, WalkParameters> {
+        let w = self.fast.weight(speed);
+        if w <= 0.0 {
+            return Cow::Borrowed(self);
+        }
+        let fast = self.fast.values();
+        let mut p = self.clone();
+        for (field, fast) in p.fast_fields_mut().into_iter().zip(fast) {
+            *field = blend(*field, fast, w);
+        }
+        Cow::Owned(p)
+    }
+
+    /// The base fields a fast gait can set, in [`FastGait::values`]' order.
+    fn fast_fields_mut(&mut self) -> [&mut f64; 11] {
+        [
+            &mut self.max_forward,
+            &mut self.max_step_change,
+            &mut self.foot_lift,
+            &mut self.swing_ramp,
+            &mut self.leg_speed_fraction,
+            &mut self.torso_pitch_deg_per_mps,
+            &mut self.torso_height_per_mps,
+            &mut self.tilt_ankle_pitch_gain,
+            &mut self.tilt_hip_pitch_gain,
+            &mut self.gyro_ankle_pitch_gain,
+            &mut self.arm_swing_deg_per_m,
+        ]
+    }
+
+    /// Checks the fast gait: its speeds, and the fully blended parameters'
+    /// ranges (a blend lies between two checked sets).
+    fn validate_fast(&self) -> Result<(), String> {
+        let f = &self.fast;
+        if !(f.from_speed.is_finite() && f.to_speed.is_finite()) {
+            return Err("fast: from_speed and to_speed must be finite numbers".to_owned());
+        }
+        if !f.is_on() {
+            return if f.from_speed == 0.0 && f.values().iter().all(Option::is_none) {
+                Ok(())
+            } else {
+                Err("fast: fields given without to_speed (the fast gait is off)".to_owned())
+            };
+        }
+        if !(f.from_speed >= 0.0 && f.to_speed > f.from_speed) {
+            return Err(format!(
+                "fast: from_speed = {}, to_speed = {}: need 0 <= from_speed < to_speed",
+                f.from_speed, f.to_speed
+            ));
+        }
+        let top = self.at_speed(f.to_speed);
+        top.validate_base().map_err(|m| format!("fast: {m}"))
+    }
+
     /// Checks ranges the engine relies on.
     pub fn validate(&self) -> Result<(), String> {
+        self.validate_base()?;
+        self.validate_fast()
+    }
+
+    /// Checks ranges of the base gait.
+    fn validate_base(&self) -> Result<(), String> {
         let positive = [
             ("step_duration", self.step_duration),
             ("com_height", self.com_height),
@@ -306,6 +458,83 @@ mod tests {
         let text = DEFAULT_WALK_TOML.replace("step_duration = ", "step_durations = ");
         let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
         assert!(e.to_string().starts_with("w.toml:"), "{e}");
+    }
+
+    #[test]
+    fn a_fast_gait_blends_in_above_its_speed_only() {
+        let text = format!(
+            "{DEFAULT_WALK_TOML}\n[type.1.fast]\nfrom_speed = 0.6\nto_speed = 1.0\n\
+             max_forward = 1.5\nfoot_lift = 0.02\n"
+        );
+        let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
+        let p = set.for_type(RobotType::new(1).unwrap());
+        let f = &p.fast;
+        assert_eq!(
+            (f.from_speed, f.to_speed, f.max_forward),
+            (0.6, 1.0, Some(1.5))
+        );
+        // the other types have none: their walk is the base at any speed
+        let q = set.for_type(RobotType::new(3).unwrap());
+        assert!(!q.fast.is_on() && *q.at_speed(5.0) == *q);
+        for (speed, w) in [
+            (-1.0, 0.0),
+            (0.6, 0.0),
+            (0.7, 0.25),
+            (0.9, 0.75),
+            (1.0, 1.0),
+            (3.0, 1.0),
+        ] {
+            assert!(
+                (f.weight(speed) - w).abs() < 1e-12,
+                "{speed}: {}",
+                f.weight(speed)
+            );
+        }
+        assert_eq!(f.weight(f64::NAN), 0.0);
+        // at or below from_speed: the same parameters, not a copy
+        assert!(matches!(p.at_speed(0.6), Cow::Borrowed(_)));
+        assert!(matches!(p.at_speed(-0.4), Cow::Borrowed(_)));
+        let mid = p.at_speed(0.8);
+        assert!((mid.max_forward - (p.max_forward + 0.5 * (1.5 - p.max_forward))).abs() < 1e-12);
+        assert!((mid.foot_lift - (p.foot_lift + 0.5 * (0.02 - p.foot_lift))).abs() < 1e-12);
+        // fields the fast gait leaves out keep their value
+        assert_eq!(mid.swing_ramp, p.swing_ramp);
+        assert_eq!(mid.tilt_hip_pitch_gain, p.tilt_hip_pitch_gain);
+        let top = p.at_speed(1.2);
+        assert_eq!((top.max_forward, top.foot_lift), (1.5, 0.02));
+    }
+
+    #[test]
+    fn a_bad_fast_gait_is_an_error() {
+        for (block, says) in [
+            (
+                "from_speed = 0.8\nto_speed = 0.5",
+                "need 0 <= from_speed < to_speed",
+            ),
+            (
+                "from_speed = -0.1\nto_speed = 0.5",
+                "need 0 <= from_speed < to_speed",
+            ),
+            ("foot_lift = 0.02", "fields given without to_speed"),
+            (
+                "to_speed = 1.0\nswing_ramp = 0.7",
+                "fast: swing_ramp = 0.7: must be in [0, 0.5]",
+            ),
+            (
+                "to_speed = 1.0\nfoot_lift = inf",
+                "every parameter must be a finite number",
+            ),
+            ("to_speed = nan", "must be finite numbers"),
+            (
+                "to_speed = 1.0\nstep_duration = 0.2",
+                "unknown field `step_duration`",
+            ),
+        ] {
+            let text = format!("{DEFAULT_WALK_TOML}\n[type.4.fast]\n{block}\n");
+            let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
+            assert!(e.to_string().contains(says), "{block}: {e}");
+            assert!(e.to_string().starts_with("w.toml:"), "{e}");
+        }
     }
 
     #[test]

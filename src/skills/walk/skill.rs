@@ -164,7 +164,9 @@ impl WalkSkill {
         });
         self.engine.set_step_adjust(adjust);
         let output = self.engine.step(request);
-        let p = self.engine.parameters();
+        // the gains and the speed limit at the step speed now (the fast
+        // gait blended in)
+        let p = self.engine.gait();
         let left = foot_frame(&output.left_foot_in_torso, &self.geometry);
         let right = foot_frame(&output.right_foot_in_torso, &self.geometry);
         let (mut legs, clamped) = match solve_legs(&self.geometry, &left, &right, YawPriority::Mean)
@@ -317,6 +319,99 @@ mod tests {
         p.step_adjust_roll_gain = 0.0;
         let s = capture_step(&p, Vector2::new(0.1, 0.1), Vector2::new(1.0, 1.0));
         assert_eq!(s, Vector2::zeros());
+    }
+
+    /// `p` with a fast gait from 0.7 m/s that changes every field it can.
+    fn with_a_fast_gait(p: &WalkParameters) -> WalkParameters {
+        let mut q = p.clone();
+        q.fast = crate::skills::walk::parameters::FastGait {
+            from_speed: 0.7,
+            to_speed: 1.0,
+            max_forward: Some(p.max_forward + 0.3),
+            max_step_change: Some(p.max_step_change + 0.005),
+            foot_lift: Some(p.foot_lift - 0.008),
+            swing_ramp: Some(0.4),
+            leg_speed_fraction: Some(1.2),
+            torso_pitch_deg_per_mps: Some(p.torso_pitch_deg_per_mps + 2.0),
+            torso_height_per_mps: Some(p.torso_height_per_mps + 0.01),
+            tilt_ankle_pitch_gain: Some(p.tilt_ankle_pitch_gain + 0.2),
+            tilt_hip_pitch_gain: Some(p.tilt_hip_pitch_gain - 0.2),
+            gyro_ankle_pitch_gain: Some(p.gyro_ankle_pitch_gain + 0.05),
+            arm_swing_deg_per_m: Some(p.arm_swing_deg_per_m + 50.0),
+        };
+        q.validate().unwrap();
+        q
+    }
+
+    /// The joint targets of a sequence of requests, with a gyro that
+    /// rocks the torso (so the feedback gains act), and the engine's step
+    /// speed after each.
+    fn targets_of(
+        p: &WalkParameters,
+        t: RobotType,
+        requests: &[(WalkRequest, usize)],
+    ) -> Vec<(WalkTargets, f64)> {
+        let mut skill = WalkSkill::new(p.clone(), t, &StandPose::builtin());
+        let mut out = Vec::new();
+        for (request, cycles) in requests {
+            for _ in 0..*cycles {
+                let k = out.len() as f64;
+                let gyro = Vector3::new(0.3 * (0.7 * k).sin(), 0.4 * (0.45 * k).cos(), 0.0);
+                let targets = skill.step(*request, Some(gyro));
+                out.push((targets, skill.engine().step_speed()));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn below_its_speed_the_fast_gait_changes_nothing() {
+        let walk = |forward: f64, left: f64, turn: f64| {
+            WalkRequest::Walk(WalkCommand {
+                forward,
+                left,
+                turn,
+            })
+        };
+        // standing, the kick's slow approach speeds, sideways, backward,
+        // turning, stops and starts: all below 0.7 m/s of step speed
+        let slow = [
+            (WalkRequest::Stand, 20),
+            (walk(0.3, 0.0, 0.0), 150),
+            (walk(0.2, 0.1, 0.5), 100),
+            (WalkRequest::Stand, 60),
+            (walk(0.0, 0.5, 0.0), 150),
+            (walk(-0.5, 0.0, 0.0), 150),
+            (walk(0.0, 0.0, 4.0), 100),
+            (walk(0.5, 0.0, 0.0), 200),
+            (WalkRequest::Stand, 80),
+        ];
+        let full = [(WalkRequest::Stand, 10), (walk(10.0, 0.0, 0.0), 400)];
+        for t in RobotType::ALL {
+            let base = WalkParameterSet::builtin().for_type(t).clone();
+            let fast = with_a_fast_gait(&base);
+            let a = targets_of(&base, t, &slow);
+            let b = targets_of(&fast, t, &slow);
+            assert!(
+                a.iter().all(|(_, v)| *v <= 0.7),
+                "type {}: too fast",
+                t.id()
+            );
+            assert!(a == b, "type {}: the slow walk changed", t.id());
+            // at full speed another, faster walk (it changes as soon as the
+            // preview sees planned steps past 0.7 m/s)
+            let a = targets_of(&base, t, &full);
+            let b = targets_of(&fast, t, &full);
+            assert!(a != b, "type {}: no change", t.id());
+            let top = |r: &[(WalkTargets, f64)]| r.iter().map(|(_, v)| *v).fold(0.0, f64::max);
+            assert!(
+                top(&b) > top(&a) + 0.2,
+                "type {}: {} vs {}",
+                t.id(),
+                top(&b),
+                top(&a)
+            );
+        }
     }
 
     #[test]
