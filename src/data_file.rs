@@ -31,17 +31,31 @@ pub fn line_of(text: &str, offset: usize) -> usize {
 }
 
 /// 1-based line of the header `[table]` in TOML `text` (dotted names as
-/// written, e.g. `type.2`), or of the first line when there is none.
+/// written, e.g. `type.2`), else of its first sub-table's (`[type.2.fast]`
+/// written without `[type.2]`), or of the first line when there is none.
 pub fn line_of_table(text: &str, table: &str) -> usize {
+    let sub = format!("{table}.");
     text.lines()
         .position(|l| table_header(l) == Some(table))
+        .or_else(|| {
+            text.lines()
+                .position(|l| table_header(l).is_some_and(|h| h.starts_with(&sub)))
+        })
         .map_or(1, |i| i + 1)
 }
 
-/// 1-based line of `key = ...` in TOML `text`: inside `[table]` when given,
-/// else the first such line anywhere; the table's header (or the first
-/// line) when the key is not written.
+/// The field a TOML "unknown field `x`" message names.
+fn unknown_field(message: &str) -> Option<&str> {
+    let rest = message.split_once("unknown field `")?.1;
+    rest.split_once('`').map(|(name, _)| name)
+}
+
+/// 1-based line of `key = ...` in TOML `text`: inside `[table]` or its
+/// sub-tables when given, else the first such line anywhere; the header
+/// `[table.key]` when the key is a sub-table, else the table's header (or
+/// the first line) when the key is not written.
 pub fn line_of_key(text: &str, table: Option<&str>, key: &str) -> usize {
+    let sub = table.map(|t| format!("{t}."));
     let mut current: Option<&str> = None;
     for (i, l) in text.lines().enumerate() {
         if l.trim_start().starts_with("[[") {
@@ -52,7 +66,10 @@ pub fn line_of_key(text: &str, table: Option<&str>, key: &str) -> usize {
             current = Some(t);
             continue;
         }
-        let in_table = table.is_none_or(|t| current == Some(t));
+        let in_table = table.is_none_or(|t| current == Some(t))
+            || sub
+                .as_deref()
+                .is_some_and(|s| current.is_some_and(|c| c.starts_with(s)));
         let written = l
             .trim_start()
             .strip_prefix(key)
@@ -61,7 +78,15 @@ pub fn line_of_key(text: &str, table: Option<&str>, key: &str) -> usize {
             return i + 1;
         }
     }
-    table.map_or(1, |t| line_of_table(text, t))
+    match table {
+        Some(t) => {
+            let nested = format!("{t}.{key}");
+            text.lines()
+                .position(|l| table_header(l) == Some(nested.as_str()))
+                .map_or_else(|| line_of_table(text, t), |i| i + 1)
+        }
+        None => 1,
+    }
 }
 
 /// The name of a `[table]` header line (not `[[array]]`).
@@ -142,10 +167,12 @@ where
             }
         }
         let p: T = table.try_into().map_err(|e: toml::de::Error| {
-            invalid(
-                line_of_table(text, &table_name),
-                format!("{table_name}: {}", e.message()),
-            )
+            // a misspelt field of a sub-table (`[type.2.fast]`): its line
+            let line = unknown_field(e.message()).map_or_else(
+                || line_of_table(text, &table_name),
+                |k| line_of_key(text, Some(&table_name), k),
+            );
+            invalid(line, format!("{table_name}: {}", e.message()))
         })?;
         validate(&p).map_err(|m| {
             let field = named_field(&m);

@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry2, Isometry3, Point2, Translation3, UnitQuaternion, Vector2, Vector3};
 
 use super::footsteps::{first_swing, step_target, Foot, WalkCommand};
-use super::parameters::WalkParameters;
+use super::parameters::{FastGait, WalkParameters};
 use super::preview::{CartState, PreviewController};
 
 /// What the walk is asked to do this cycle.
@@ -144,8 +144,10 @@ pub struct WalkEngine {
     step_cycles: usize,
     /// Cycles of the weight shift after the last step.
     shift_cycles: usize,
-    /// Cycles of the weight shift before the first step from standing.
+    /// Cycles of the weight shift before the first step from standing, and
+    /// before a fast one (the fast gait's, [`FastGait`]).
     start_shift_cycles: usize,
+    fast_start_shift_cycles: usize,
     double_support_cycles: usize,
     last_torso: Isometry2<f64>,
     last_forward: f64,
@@ -222,6 +224,10 @@ impl WalkEngine {
         } else {
             shift_cycles
         };
+        let fast_start_shift_cycles = params
+            .fast
+            .start_shift_duration
+            .map_or(start_shift_cycles, shift);
         let half = params.foot_separation / 2.0;
         WalkEngine {
             preview,
@@ -235,6 +241,7 @@ impl WalkEngine {
             step_cycles,
             shift_cycles,
             start_shift_cycles,
+            fast_start_shift_cycles,
             double_support_cycles,
             last_torso: Isometry2::identity(),
             last_forward: 0.0,
@@ -440,13 +447,22 @@ impl WalkEngine {
                         let s = f.other();
                         let pose = if s == Foot::Left { left } else { right };
                         let to = self.zmp_on(s, &pose);
+                        let sprint = self
+                            .params
+                            .fast
+                            .weight(command.clamped(&self.params).forward);
+                        let cycles = if sprint > 0.0 {
+                            self.fast_start_shift_cycles
+                        } else {
+                            self.start_shift_cycles
+                        };
                         self.plan.push_back(PlannedStep {
                             kind: StepKind::ShiftOnto(s),
                             target: pose,
                             forward: 0.0,
                             zmp_from: last_zmp,
                             zmp_to: to,
-                            cycles: self.start_shift_cycles,
+                            cycles,
                             lift: 0.0,
                             ramp: 0.0,
                         });
@@ -816,7 +832,7 @@ mod tests {
     fn across_the_fast_gait_blend_the_com_obeys_the_lipm_with_the_zmp_supported() {
         let t = RobotType::new(4).unwrap();
         let mut p = WalkParameterSet::builtin().for_type(t).clone();
-        p.fast = crate::skills::walk::parameters::FastGait {
+        p.fast = FastGait {
             from_speed: 0.7,
             to_speed: 1.0,
             max_forward: Some(1.25),
@@ -1228,6 +1244,35 @@ mod tests {
 
     /// The torso's pitch in the walk frame, from the feet in the torso
     /// frame: a flat foot's x axis seen from the torso tips by the pitch.
+    /// The fast gait's start shift: taken for a command above its
+    /// `from_speed` only (the kick's slow approach keeps the base shift).
+    #[test]
+    fn only_a_fast_command_takes_the_fast_start_shift() {
+        let mut p = builtin_engine().parameters().clone();
+        p.start_shift_duration = 0.0;
+        let mut fast = p.clone();
+        fast.fast = FastGait {
+            from_speed: 0.5,
+            to_speed: 0.8,
+            start_shift_duration: Some(p.step_duration),
+            ..Default::default()
+        };
+        fast.validate().unwrap();
+        let e = WalkEngine::new(fast.clone(), DT);
+        let (full, short) = (e.start_shift_cycles, e.fast_start_shift_cycles);
+        assert!(short < full, "{short} vs {full} cycles");
+        for (v, earlier) in [
+            (0.2, 0),
+            (0.5, 0),
+            (0.6, full - short),
+            (10.0, full - short),
+        ] {
+            let (lift_base, _, _) = start_of(&p, v, 80, 0.04);
+            let (lift_fast, _, _) = start_of(&fast, v, 80, 0.04);
+            assert_eq!(lift_base - lift_fast, earlier, "v {v}");
+        }
+    }
+
     fn torso_pitch(out: &WalkOutput) -> f64 {
         let x = out.left_foot_in_torso.rotation * Vector3::x();
         x.z.atan2(x.x.hypot(x.y))

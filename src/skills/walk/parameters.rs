@@ -172,6 +172,11 @@ pub struct FastGait {
     pub tilt_hip_pitch_gain: Option<f64>,
     pub gyro_ankle_pitch_gain: Option<f64>,
     pub arm_swing_deg_per_m: Option<f64>,
+    /// The first weight shift from standing, s, when the command's forward
+    /// speed (within the base limits) is above `from_speed`: a sprint's
+    /// start ([`WalkParameters::start_shift_duration`]); slower starts (the
+    /// kick's approach) keep the base gait's shift.
+    pub start_shift_duration: Option<f64>,
 }
 
 impl FastGait {
@@ -297,7 +302,8 @@ impl WalkParameters {
             return Err("fast: from_speed and to_speed must be finite numbers".to_owned());
         }
         if !f.is_on() {
-            return if f.from_speed == 0.0 && f.values().iter().all(Option::is_none) {
+            let none = f.values().iter().all(Option::is_none) && f.start_shift_duration.is_none();
+            return if f.from_speed == 0.0 && none {
                 Ok(())
             } else {
                 Err("fast: fields given without to_speed (the fast gait is off)".to_owned())
@@ -308,6 +314,13 @@ impl WalkParameters {
                 "fast: from_speed = {}, to_speed = {}: need 0 <= from_speed < to_speed",
                 f.from_speed, f.to_speed
             ));
+        }
+        if let Some(v) = f.start_shift_duration {
+            if !(v > 0.0 && v <= 2.0) {
+                return Err(format!(
+                    "fast: start_shift_duration = {v}: must be in (0, 2] s"
+                ));
+            }
         }
         let top = self.at_speed(f.to_speed);
         top.validate_base().map_err(|m| format!("fast: {m}"))
@@ -526,14 +539,26 @@ mod tests {
             ),
             ("to_speed = nan", "must be finite numbers"),
             (
+                "start_shift_duration = 0.12",
+                "fields given without to_speed",
+            ),
+            (
+                "to_speed = 1.0\nstart_shift_duration = 0.0",
+                "fast: start_shift_duration = 0: must be in (0, 2] s",
+            ),
+            (
                 "to_speed = 1.0\nstep_duration = 0.2",
                 "unknown field `step_duration`",
             ),
         ] {
-            let text = format!("{DEFAULT_WALK_TOML}\n[type.4.fast]\n{block}\n");
+            let text = format!("{DEFAULT_WALK_TOML}\n[type.3.fast]\n{block}\n");
             let e = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap_err();
             assert!(e.to_string().contains(says), "{block}: {e}");
-            assert!(e.to_string().starts_with("w.toml:"), "{e}");
+            // at the block's header, or at a misspelt field's line
+            let header = DEFAULT_WALK_TOML.lines().count() + 2;
+            let line = header + 2 * usize::from(block.contains("step_duration"));
+            let at = format!("w.toml:{line}:");
+            assert!(e.to_string().starts_with(&at), "{at} {e}");
         }
     }
 

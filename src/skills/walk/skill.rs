@@ -338,6 +338,7 @@ mod tests {
             tilt_hip_pitch_gain: Some(p.tilt_hip_pitch_gain - 0.2),
             gyro_ankle_pitch_gain: Some(p.gyro_ankle_pitch_gain + 0.05),
             arm_swing_deg_per_m: Some(p.arm_swing_deg_per_m + 50.0),
+            start_shift_duration: Some(0.06),
         };
         q.validate().unwrap();
         q
@@ -388,7 +389,9 @@ mod tests {
         ];
         let full = [(WalkRequest::Stand, 10), (walk(10.0, 0.0, 0.0), 400)];
         for t in RobotType::ALL {
-            let base = WalkParameterSet::builtin().for_type(t).clone();
+            // the built-in gait without its own fast gait, if it has one
+            let mut base = WalkParameterSet::builtin().for_type(t).clone();
+            base.fast = Default::default();
             let fast = with_a_fast_gait(&base);
             let a = targets_of(&base, t, &slow);
             let b = targets_of(&fast, t, &slow);
@@ -448,6 +451,7 @@ mod tests {
     fn worst_speed_ratio(t: RobotType, fraction: f64) -> f64 {
         let mut p = WalkParameterSet::builtin().for_type(t).clone();
         p.leg_speed_fraction = fraction;
+        p.fast.leg_speed_fraction = None;
         let mut skill = WalkSkill::new(p, t, &StandPose::builtin());
         let cmd = WalkCommand {
             forward: 0.8,
