@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry2, Isometry3, Point2, Translation3, UnitQuaternion, Vector2, Vector3};
 
 use super::footsteps::{first_swing, step_target, Foot, WalkCommand};
-use super::parameters::{FastGait, WalkParameters};
+use super::parameters::WalkParameters;
 use super::preview::{CartState, PreviewController};
 
 /// What the walk is asked to do this cycle.
@@ -145,7 +145,7 @@ pub struct WalkEngine {
     /// Cycles of the weight shift after the last step.
     shift_cycles: usize,
     /// Cycles of the weight shift before the first step from standing, and
-    /// before a fast one (the fast gait's, [`FastGait`]).
+    /// before a fast one (the fast gait's, [`super::parameters::FastGait`]).
     start_shift_cycles: usize,
     fast_start_shift_cycles: usize,
     double_support_cycles: usize,
@@ -751,7 +751,7 @@ impl WalkEngine {
 mod tests {
     use super::*;
     use crate::protocol::RobotType;
-    use crate::skills::walk::parameters::WalkParameterSet;
+    use crate::skills::walk::parameters::{FastGait, WalkParameterSet};
 
     const DT: f64 = 0.02;
     /// Sole size (naoleg.rsg: FootSizeY 0.16 long, FootSizeX 0.08 wide).
