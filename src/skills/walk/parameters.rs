@@ -476,18 +476,18 @@ mod tests {
     #[test]
     fn a_fast_gait_blends_in_above_its_speed_only() {
         let text = format!(
-            "{DEFAULT_WALK_TOML}\n[type.1.fast]\nfrom_speed = 0.6\nto_speed = 1.0\n\
+            "{DEFAULT_WALK_TOML}\n[type.3.fast]\nfrom_speed = 0.6\nto_speed = 1.0\n\
              max_forward = 1.5\nfoot_lift = 0.02\n"
         );
         let set = WalkParameterSet::parse(Path::new("w.toml"), &text).unwrap();
-        let p = set.for_type(RobotType::new(1).unwrap());
+        let p = set.for_type(RobotType::new(3).unwrap());
         let f = &p.fast;
         assert_eq!(
             (f.from_speed, f.to_speed, f.max_forward),
             (0.6, 1.0, Some(1.5))
         );
         // the other types have none: their walk is the base at any speed
-        let q = set.for_type(RobotType::new(3).unwrap());
+        let q = set.for_type(RobotType::new(0).unwrap());
         assert!(!q.fast.is_on() && *q.at_speed(5.0) == *q);
         for (speed, w) in [
             (-1.0, 0.0),
