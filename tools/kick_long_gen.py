@@ -79,21 +79,35 @@ def framed(p, middle):
     return frames
 
 
+def first_and_strike(p, r, first, g, twist):
+    """A kick's own two frames: its first (`first`, from the genes named
+    g_*: the chamber's ch_*, the whip's windup's wu_*) and the strike; with
+    `twist`, the support hip yaw-pitch of the whip (g_twist, st_twist)."""
+    first_sa = clamp(p[g + "_lean"] - p[g + "_sup_hip"] - p[g + "_sup_knee"], -45, 70)
+    rr = clamp(r + p[g + "_roll"], -20, 24)
+    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
+    first_joints = dict(
+        left_hip_pitch=p[g + "_hip"], left_knee_pitch=p[g + "_knee"], left_ankle_pitch=p[g + "_ankle"],
+        right_hip_pitch=p[g + "_sup_hip"], right_knee_pitch=p[g + "_sup_knee"],
+        right_ankle_pitch=first_sa, right_hip_roll=rr, right_ankle_roll=-rr)
+    strike_joints = dict(
+        left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
+        left_hip_yaw_pitch=p["st_yaw"])
+    if twist:
+        first_joints["right_hip_yaw_pitch"] = p[g + "_twist"]
+        strike_joints["right_hip_yaw_pitch"] = p["st_twist"]
+    first_joints.update(right_shoulder_pitch=-90 + p["arm"],
+                        left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))
+    strike_joints.update(right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"],
+                         right_ankle_pitch=st_sa,
+                         right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119),
+                         left_shoulder_pitch=-90 + p["arm"])
+    return [(first, p[g + "_dur"], True, first_joints), ("strike", p["st_dur"], True, strike_joints)]
+
+
 def chamber_and_strike(p, r):
     """The chamber kick's own frames: chamber, strike."""
-    ch_sa = clamp(p["ch_lean"] - p["ch_sup_hip"] - p["ch_sup_knee"], -45, 70)
-    rr = clamp(r + p["ch_roll"], -20, 24)
-    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
-    return [("chamber", p["ch_dur"], True, dict(
-        left_hip_pitch=p["ch_hip"], left_knee_pitch=p["ch_knee"], left_ankle_pitch=p["ch_ankle"],
-        right_hip_pitch=p["ch_sup_hip"], right_knee_pitch=p["ch_sup_knee"], right_ankle_pitch=ch_sa,
-        right_hip_roll=rr, right_ankle_roll=-rr,
-        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))),
-        ("strike", p["st_dur"], True, dict(
-            left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
-            left_hip_yaw_pitch=p["st_yaw"],
-            right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
-            right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"]))]
+    return first_and_strike(p, r, "chamber", "ch", twist=False)
 
 
 def frames_of(x):
@@ -143,19 +157,7 @@ def whip_of_chamber(x):
 
 def windup_and_strike(p, r):
     """The whip kick's own frames: windup (the backswing), strike."""
-    wu_sa = clamp(p["wu_lean"] - p["wu_sup_hip"] - p["wu_sup_knee"], -45, 70)
-    rr = clamp(r + p["wu_roll"], -20, 24)
-    st_sa = clamp(p["st_lean"] - p["st_sup_hip"] - p["st_sup_knee"], -45, 70)
-    return [("windup", p["wu_dur"], True, dict(
-        left_hip_pitch=p["wu_hip"], left_knee_pitch=p["wu_knee"], left_ankle_pitch=p["wu_ankle"],
-        right_hip_pitch=p["wu_sup_hip"], right_knee_pitch=p["wu_sup_knee"], right_ankle_pitch=wu_sa,
-        right_hip_roll=rr, right_ankle_roll=-rr, right_hip_yaw_pitch=p["wu_twist"],
-        right_shoulder_pitch=-90 + p["arm"], left_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119))),
-        ("strike", p["st_dur"], True, dict(
-            left_hip_pitch=p["st_hip"], left_knee_pitch=p["st_knee"], left_ankle_pitch=p["st_ankle"],
-            left_hip_yaw_pitch=p["st_yaw"], right_hip_yaw_pitch=p["st_twist"],
-            right_hip_pitch=p["st_sup_hip"], right_knee_pitch=p["st_sup_knee"], right_ankle_pitch=st_sa,
-            right_shoulder_pitch=max(-90 - p["arm"] * 0.5, -119), left_shoulder_pitch=-90 + p["arm"]))]
+    return first_and_strike(p, r, "windup", "wu", twist=True)
 
 
 def frames_of_whip(x):
