@@ -476,7 +476,12 @@ impl SceneGraph {
         if !self.valid {
             return None;
         }
-        let m = self.world(self.ball?)?;
+        self.position(self.ball?)
+    }
+
+    /// The origin of `node`'s transform in global coordinates.
+    fn position(&self, node: usize) -> Option<Vector3<f64>> {
+        let m = self.world(node)?;
         Some(Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]))
     }
 
@@ -488,10 +493,7 @@ impl SceneGraph {
         }
         self.feet
             .iter()
-            .filter_map(|&(node, left)| {
-                let m = self.world(node)?;
-                Some((left, Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)])))
-            })
+            .filter_map(|&(node, left)| Some((left, self.position(node)?)))
             .collect()
     }
 
