@@ -155,6 +155,11 @@ def main():
     lo, hi = klo + BALL_LO, khi + BALL_HI
     x0 = json.loads(open(args.start).read()) if args.start else kx0 + BALL_X0
     base = json.loads(open(args.base).read()) if args.base else None
+
+    def scored(report):
+        """score() of a bench report with this run's weights."""
+        return score(report, args.trials, args.height_gain, args.fall_penalty, args.dir_weight,
+                     args.launch_gain, args.median, args.foot_gain)
     if args.eval:
         x = json.loads(open(args.eval).read())
         out = run(nao3d, args, f"{args.out}/eval", x, base)
@@ -162,9 +167,7 @@ def main():
         for r in report["rows"]:
             print(" ".join(f"{c}={v:.3f}" if isinstance(v, float) else f"{c}={v}"
                            for c, v in zip(report["columns"], r["values"])))
-        print("score %.3f mean %.3f falls %d max_z %.3f" % score(
-            report, args.trials, args.height_gain, args.fall_penalty, args.dir_weight,
-            args.launch_gain, args.median, args.foot_gain))
+        print("score %.3f mean %.3f falls %d max_z %.3f" % scored(report))
         return
     # search in [0, 1] per free coordinate
     names = knames + BALL
@@ -187,9 +190,7 @@ def main():
         nonlocal failures
         try:
             out = run(nao3d, args, folder, x, base)
-            r = score(json.loads(out.strip().splitlines()[-1]), args.trials, args.height_gain,
-                      args.fall_penalty, args.dir_weight, args.launch_gain, args.median,
-                      args.foot_gain)
+            r = scored(json.loads(out.strip().splitlines()[-1]))
         except Exception as e:  # a failed run scores as the worst
             print("failed:", e, file=sys.stderr)
             failures += 1
