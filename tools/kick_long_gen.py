@@ -204,6 +204,67 @@ def frames_of_thrust(x):
     return framed(p, middle)
 
 
+# The lunge kick (session 7, issue 7 lead A, "whole-body strike"): the
+# thrust kick's genome with a pointed toe and the whole sagittal chain in
+# the strike, and a catch frame after it. The contact point's speed is the
+# sum over every pitch joint between the ground and the contact of (joint
+# rate x that joint's height over the contact), each rate capped at 6.14
+# rad/s: with the toe pointed (the kicking ankle plantar-flexed, st_ankle
+# < 0) the ankle's own rotation moves the toe forward and the knee's and
+# hip's levers grow by the ankle's height over the toe; with the support
+# hip extending in the same instant (the torso tipping back from a lean
+# over the support foot) the pelvis' pitch rate adds to the kicking thigh's
+# (the idea of FCP's public kick, m-abr/FCPCodebase Kick_Motion.xml: a lean
+# on the support leg, then a strike that extends the support hip while the
+# kicking knee straightens; the values here are this project's own). The
+# body's backward angular momentum must then be caught: `catch` flexes the
+# support hip back (ca_sup_hip) and folds the kicking leg (ca_hip, ca_knee)
+# before the thrust kick's follow / recover frames.
+NAMES_LUNGE = NAMES_THRUST + ["ca_dur", "ca_sup_hip", "ca_sup_knee", "ca_lean", "ca_hip", "ca_knee"]
+X0_LUNGE = [10.0, 0.25, 25.0, -57.0,
+            -20.0, -100.0, 20.0, 0.30, 40.0, -70.0, 25.0, 1.0, 0.0,
+            75.0, -5.0, -40.0, -30.0, 0.12, 0.0, -30.0, 0.0, 0.0,
+            20.0, 0.10, 0.80, 0.40, 10.0,
+            0.0,
+            0.15, 30.0, -50.0, 15.0, 40.0, -60.0]
+LO_LUNGE = LO_THRUST + [0.05, -25, -110, -30, -25, -130]
+HI_LUNGE = HI_THRUST + [0.5, 70, 0, 45, 100, 0]
+# the lean may bend the support leg deeper and lean the torso further than
+# the whip's bounds allow, and the strike may extend the support hip fully
+LO_LUNGE[NAMES_LUNGE.index("st_lean")] = -30
+HI_LUNGE[NAMES_LUNGE.index("wu_lean")] = 50
+HI_LUNGE[NAMES_LUNGE.index("wu_sup_hip")] = 80
+
+
+def lunge_of_chamber(x):
+    """The lunge genome that plays chamber genome x's motion: the thrust
+    genome of it and a catch that holds the strike's targets for the
+    shortest catch (so it only lengthens the follow by that much)."""
+    t = thrust_of_chamber(x)
+    n = len(NAMES_THRUST)
+    p = dict(zip(NAMES_THRUST, t))
+    catch = [LO_LUNGE[n], p["st_sup_hip"], p["st_sup_knee"], p["st_lean"], p["st_hip"], p["st_knee"]]
+    return t[:n] + catch + t[n:]
+
+
+def frames_of_lunge(x):
+    """The lunge kick's frames: the thrust kick's shift, windup (here the
+    lean on the support leg) and strike, then catch, follow, recover and
+    shift_back."""
+    p = dict(zip(NAMES_LUNGE, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_LUNGE, HI_LUNGE)]))
+
+    def middle(p, r):
+        frames = windup_and_strike(p, r)
+        name, d, sat, j = frames[-1]
+        frames[-1] = (name, d, sat, dict(j, left_hip_roll=p["st_kroll"], left_ankle_roll=-p["st_kroll"]))
+        ca_sa = clamp(p["ca_lean"] - p["ca_sup_hip"] - p["ca_sup_knee"], -45, 70)
+        frames.append(("catch", p["ca_dur"], True, dict(
+            right_hip_pitch=p["ca_sup_hip"], right_knee_pitch=p["ca_sup_knee"], right_ankle_pitch=ca_sa,
+            left_hip_pitch=p["ca_hip"], left_knee_pitch=p["ca_knee"])))
+        return frames
+    return framed(p, middle)
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -242,11 +303,30 @@ HEADER_THRUST = HEADER_WHIP.replace(
     "# The whip kick:", "# The thrust kick (the whip kick with the kicking hip's roll at the\n"
     "# strike):").replace("(--kind whip)", "(--kind thrust)")
 
+HEADER_LUNGE = """\
+# The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
+# foot, played mirrored for the right. Degrees; format in skills::keyframe.
+# The lunge kick: shift the weight onto the right foot, windup (the torso
+# leans forward over the crouched support leg, the kicking leg swings back),
+# strike (the kicking hip, knee and pointed ankle at full speed while the
+# support hip extends, so the torso's backward rotation adds to the leg's),
+# catch (the support hip flexes again to stop that rotation), follow,
+# recover, back to the walk's stand.
+# Written by tools/kick_long_gen.py (--kind lunge) from a genome that
+# tools/cma_kick.py (CMA-ES, scored by `nao3d bench kick --json`) tuned;
+# the ball place of the approach is long_dist_to_ball /
+# long_rel_desired_pos_y in params/kick.toml.
+# Live figures: docs/BENCHMARKS.md, "Kicks (issue 7)", "Long kick".
+# The frame named "strike" sets the power: passes stretch it
+# (keyframe_pass_table in params/kick.toml).
+"""
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
     "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
     "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
+    "lunge": (NAMES_LUNGE, X0_LUNGE, LO_LUNGE, HI_LUNGE, frames_of_lunge, HEADER_LUNGE),
 }
 
 
