@@ -238,12 +238,17 @@ HI_LUNGE[NAMES_LUNGE.index("wu_sup_hip")] = 80
 
 def lunge_of_chamber(x):
     """The lunge genome that plays chamber genome x's motion: the thrust
-    genome of it and a catch that holds the strike's targets for the
-    shortest catch (so it only lengthens the follow by that much)."""
+    genome of it, and a catch that holds the strike's targets for the
+    shortest catch, taken off the follow (a hold too), so that the motion
+    keeps its timing: a type that keeps the chamber kick can be written as
+    an override of a lunge motion file."""
     t = thrust_of_chamber(x)
     n = len(NAMES_THRUST)
     p = dict(zip(NAMES_THRUST, t))
-    catch = [LO_LUNGE[n], p["st_sup_hip"], p["st_sup_knee"], p["st_lean"], p["st_hip"], p["st_knee"]]
+    ca_dur = LO_LUNGE[n]
+    i = NAMES_THRUST.index("follow_dur")
+    t[i] = max(t[i] - ca_dur, LO_THRUST[i])
+    catch = [ca_dur, p["st_sup_hip"], p["st_sup_knee"], p["st_lean"], p["st_hip"], p["st_knee"]]
     return t[:n] + catch + t[n:]
 
 
@@ -316,6 +321,8 @@ HEADER_LUNGE = """\
 # tools/cma_kick.py (CMA-ES, scored by `nao3d bench kick --json`) tuned;
 # the ball place of the approach is long_dist_to_ball /
 # long_rel_desired_pos_y in params/kick.toml.
+# A type's override may play the chamber kick (kick_long_gen.py's
+# lunge_of_chamber: its catch only holds the strike's targets).
 # Live figures: docs/BENCHMARKS.md, "Kicks (issue 7)", "Long kick".
 # The frame named "strike" sets the power: passes stretch it
 # (keyframe_pass_table in params/kick.toml).
@@ -358,13 +365,19 @@ def toml(x, header=None, overrides=None, kind="chamber"):
 
 if __name__ == "__main__":
     # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE GENOME_FILE]...]
-    # (a type's genome file becomes that type's frame overrides)
+    # (a type's genome file becomes that type's frame overrides; with
+    # --kind lunge a type's file may hold a chamber genome)
     args = sys.argv[1:]
     kind = "chamber"
     if args[:1] == ["--kind"]:
         kind, args = args[1], args[2:]
     names, x0 = KINDS[kind][0], KINDS[kind][1]
     x = json.loads(args[0]) if args else x0
-    per_type = {int(t): json.loads(open(f).read())[:len(names)]
-                for t, f in zip(args[1::2], args[2::2])}
+    per_type = {int(t): json.loads(open(f).read()) for t, f in zip(args[1::2], args[2::2])}
+    if kind == "lunge":
+        # a type that keeps the chamber kick: its chamber genome (and ball
+        # genes) played by the lunge motion's frames (lunge_of_chamber)
+        per_type = {t: lunge_of_chamber(xt[:len(NAMES)]) if len(xt) < len(NAMES_LUNGE) else xt
+                    for t, xt in per_type.items()}
+    per_type = {t: xt[:len(names)] for t, xt in per_type.items()}
     sys.stdout.write(toml(x[:len(names)], None, per_type, kind=kind))
