@@ -204,6 +204,84 @@ def frames_of_thrust(x):
     return framed(p, middle)
 
 
+# The catch kick (session 7, lead B): the thrust kick with a "catch" frame
+# between the strike and the follow. Session 6's fastest thrust genome
+# (tools/kick_long_fastest_foot.json: foot 3.6-4.0 m/s, 7.7 m) fell every
+# time after the contact; the kick bench's trace (session 7) showed how:
+# the strike rocks the torso back (about 16 deg) and toward the kicking
+# side, the kicking foot comes down 0.3-0.4 m in front but crossed in
+# toward the support foot's line (the strike's kicking yaw-pitch of -38 deg
+# swings it inward: 4 cm between the feet' centre lines), and 0.9-1.3 s
+# after the contact the body falls sideways over the kicking side, where
+# no foot is. The ball has left by the strike frame's end, so everything
+# after it is free: the catch frame puts the kicking foot down in front and
+# out to its own side (its hip yaw-pitch back, its hip abducted: a wide
+# base along the fall), both legs bent to absorb (a lunge is no fall while
+# the torso centre stays over 0.25 m), the support hip and lean catching
+# the pitch, the arms out sideways against the roll; then the follow holds
+# it, and the recover and shift_back (with longer bounds) return slowly.
+# The first 31 genes are the thrust genome's (a thrust genome with these
+# genes appended plays the thrust motion plus the catch frame).
+NAMES_CATCH = NAMES_THRUST + ["c_dur", "c_hip", "c_knee", "c_ankle", "c_kroll", "c_kyaw",
+                              "c_sup_hip", "c_sup_knee", "c_lean", "c_roll",
+                              "c_karm", "c_sarm"]
+# a start near the thrust motion's end of strike with the kicking foot
+# brought forward, flat and outward
+X0_CATCH = X0_THRUST + [0.12, 45.0, -40.0, 0.0, 8.0, 0.0,
+                        15.0, -50.0, 10.0, 0.0,
+                        20.0, 20.0]
+LO_CATCH = LO_THRUST + [0.03, -20.0, -120.0, -45.0, -20.0, -45.0,
+                        -25.0, -120.0, -15.0, -15.0,
+                        0.0, 0.0]
+HI_CATCH = HI_THRUST + [0.5, 100.0, 0.0, 70.0, 40.0, 0.0,
+                        70.0, 0.0, 40.0, 20.0,
+                        90.0, 90.0]
+# a slower return than the thrust kind allows: recover and shift_back up
+# to 2 s each
+HI_CATCH[NAMES_CATCH.index("recover_dur")] = 2.0
+HI_CATCH[NAMES_CATCH.index("back_dur")] = 2.0
+
+
+def catch_frame(p, r):
+    """The catch frame (after the strike) of the clipped catch genome p,
+    support hip roll r + c_roll: kicking leg (hip, knee, ankle pitch; hip
+    roll, + outward, with the ankle's against it; hip yaw-pitch), support
+    leg (hip, knee, its ankle from the torso lean c_lean), the shoulders
+    rolled out (c_karm on the kicking side, c_sarm on the support side)."""
+    sa = clamp(p["c_lean"] - p["c_sup_hip"] - p["c_sup_knee"], -45, 70)
+    rr = clamp(r + p["c_roll"], -20, 24)
+    return ("catch", p["c_dur"], True, dict(
+        left_hip_pitch=p["c_hip"], left_knee_pitch=p["c_knee"], left_ankle_pitch=p["c_ankle"],
+        left_hip_roll=p["c_kroll"], left_ankle_roll=-p["c_kroll"], left_hip_yaw_pitch=p["c_kyaw"],
+        right_hip_pitch=p["c_sup_hip"], right_knee_pitch=p["c_sup_knee"], right_ankle_pitch=sa,
+        right_hip_roll=rr, right_ankle_roll=-rr,
+        left_shoulder_roll=p["c_karm"], right_shoulder_roll=-p["c_sarm"]))
+
+
+def frames_of_catch(x):
+    """The catch kick's frames for genome x (see NAMES_CATCH): the thrust
+    kick's with the catch frame after the strike."""
+    p = dict(zip(NAMES_CATCH, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_CATCH, HI_CATCH)]))
+    frames = frames_of_thrust(x[:len(NAMES_THRUST)])
+    # frames_of_thrust clips recover_dur / back_dur at the thrust bounds:
+    # the catch kind's longer ones (a slower return) are set here
+    out = []
+    for name, d, sat, j in frames:
+        if name in ("recover", "shift_back"):
+            d = p["recover_dur" if name == "recover" else "back_dur"]
+        out.append((name, d, sat, j))
+        if name == "strike":
+            out.append(catch_frame(p, p["shift_roll"]))
+    return out
+
+
+def catch_of_thrust(x):
+    """The catch genome of thrust genome x (its ball genes after): the
+    catch genes at their start."""
+    n = len(NAMES_THRUST)
+    return list(x[:n]) + X0_CATCH[n:] + list(x[n:])
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -242,11 +320,17 @@ HEADER_THRUST = HEADER_WHIP.replace(
     "# The whip kick:", "# The thrust kick (the whip kick with the kicking hip's roll at the\n"
     "# strike):").replace("(--kind whip)", "(--kind thrust)")
 
+HEADER_CATCH = HEADER_WHIP.replace(
+    "# The whip kick:", "# The catch kick (the thrust kick with a catch frame after the\n"
+    "# strike: the kicking foot down in front and outward, both legs bent,\n"
+    "# the arms out):").replace("(--kind whip)", "(--kind catch)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
     "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
     "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
+    "catch": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_catch, HEADER_CATCH),
 }
 
 
