@@ -224,18 +224,18 @@ def frames_of_thrust(x):
 # genes appended plays the thrust motion plus the catch frame).
 NAMES_CATCH = NAMES_THRUST + ["c_dur", "c_hip", "c_knee", "c_ankle", "c_kroll", "c_kyaw",
                               "c_sup_hip", "c_sup_knee", "c_lean", "c_roll",
-                              "c_karm", "c_sarm"]
+                              "c_karm", "c_sarm", "rec_w"]
 # a start near the thrust motion's end of strike with the kicking foot
 # brought forward, flat and outward
 X0_CATCH = X0_THRUST + [0.12, 45.0, -40.0, 0.0, 8.0, 0.0,
                         15.0, -50.0, 10.0, 0.0,
-                        20.0, 20.0]
+                        20.0, 20.0, 1.0]
 LO_CATCH = LO_THRUST + [0.03, -20.0, -120.0, -45.0, -20.0, -45.0,
                         -25.0, -120.0, -15.0, -15.0,
-                        0.0, 0.0]
+                        0.0, 0.0, 0.0]
 HI_CATCH = HI_THRUST + [0.5, 100.0, 0.0, 70.0, 40.0, 0.0,
                         70.0, 0.0, 40.0, 20.0,
-                        90.0, 90.0]
+                        90.0, 90.0, 1.0]
 # a slower return than the thrust kind allows: recover and shift_back up
 # to 2 s each
 HI_CATCH[NAMES_CATCH.index("recover_dur")] = 2.0
@@ -258,6 +258,20 @@ def catch_frame(p, r):
         left_shoulder_roll=p["c_karm"], right_shoulder_roll=-p["c_sarm"]))
 
 
+def recover_rolls(p):
+    """The recover frame's hip and ankle rolls of the catch kind: rec_w of
+    the way from the walk's stand (0: the weight between the feet, where
+    the catch put them) to the shift's (1: over the support foot, as the
+    thrust kind's recover)."""
+    r = p["shift_roll"]
+    k = r - 7.0
+    w = p["rec_w"]
+    left = w * k - (1.0 - w) * STAND["roll"]
+    right = w * r + (1.0 - w) * STAND["roll"]
+    return dict(left_hip_roll=left, right_hip_roll=right,
+                left_ankle_roll=-left, right_ankle_roll=-right)
+
+
 def frames_of_catch(x):
     """The catch kick's frames for genome x (see NAMES_CATCH): the thrust
     kick's with the catch frame after the strike."""
@@ -269,6 +283,8 @@ def frames_of_catch(x):
     for name, d, sat, j in frames:
         if name in ("recover", "shift_back"):
             d = p["recover_dur" if name == "recover" else "back_dur"]
+        if name == "recover":
+            j = dict(j, **recover_rolls(p))
         out.append((name, d, sat, j))
         if name == "strike":
             out.append(catch_frame(p, p["shift_roll"]))
@@ -334,13 +350,50 @@ KINDS = {
 }
 
 
+# A kind without a catch frame, written in one file with a catch kind's
+# genome (a type's override), gets a hold frame this long in its place, and
+# its follow that much shorter: the same motion, frame for frame.
+CATCH_HOLD = 0.02
+
+
+def with_catch_hold(frames):
+    """`frames` with a "catch" frame after the strike: as they are if they
+    have one, else a CATCH_HOLD hold taken from the follow."""
+    if any(f[0] == "catch" for f in frames):
+        return frames
+    out = []
+    for name, d, sat, j in frames:
+        if name == "follow":
+            d -= CATCH_HOLD
+        out.append((name, d, sat, j))
+        if name == "strike":
+            out.append(("catch", CATCH_HOLD, True, dict()))
+    return out
+
+
 def toml(x, header=None, overrides=None, kind="chamber"):
-    """The motion file for genome x, with per-type genomes as overrides."""
+    """The motion file for genome x, with per-type genomes as overrides: a
+    genome of `kind`, or a (kind, genome) pair (a type of its own kind: a
+    catch kind's type in a file of another kind, or the reverse, aligns
+    both with with_catch_hold). An override merges over the default frame's
+    joints, so every joint the default frame names must be the type's too:
+    else ValueError."""
     f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
     frames_fn = KINDS[kind][4]
     header = KINDS[kind][5] if header is None else header
     frames = frames_fn(x)
-    per_type = {t: frames_fn(xt) for t, xt in (overrides or {}).items()}
+    per_type = {}
+    for t, xt in (overrides or {}).items():
+        kt, xt = xt if isinstance(xt, tuple) else (kind, xt)
+        per_type[t] = KINDS[kt][4](xt)
+    if any(len(fr) != len(frames) for fr in per_type.values()):
+        frames = with_catch_hold(frames)
+        per_type = {t: with_catch_hold(fr) for t, fr in per_type.items()}
+    for t, fr in per_type.items():
+        for (name, _, _, j), (_, _, _, jt) in zip(frames, fr):
+            missing = sorted(set(j) - set(jt))
+            if missing:
+                raise ValueError(f"type {t}'s frame {name} leaves {missing} at the default's")
     out = [header.rstrip("\n"), 'name = "kick_long"',
            'description = "long keyframe kick with the left foot (mirrored for the right)"',
            'interpolation = "smooth"', ""]
@@ -361,14 +414,18 @@ def toml(x, header=None, overrides=None, kind="chamber"):
 
 
 if __name__ == "__main__":
-    # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE GENOME_FILE]...]
-    # (a type's genome file becomes that type's frame overrides)
+    # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE[:KIND] GENOME_FILE]...]
+    # (a type's genome file becomes that type's frame overrides; with
+    # :KIND, a genome of that kind: e.g. 0:catch)
     args = sys.argv[1:]
     kind = "chamber"
     if args[:1] == ["--kind"]:
         kind, args = args[1], args[2:]
     names, x0 = KINDS[kind][0], KINDS[kind][1]
     x = json.loads(args[0]) if args else x0
-    per_type = {int(t): json.loads(open(f).read())[:len(names)]
-                for t, f in zip(args[1::2], args[2::2])}
+    per_type = {}
+    for t, fn in zip(args[1::2], args[2::2]):
+        t, _, kt = t.partition(":")
+        kt = kt or kind
+        per_type[int(t)] = (kt, json.loads(open(fn).read())[:len(KINDS[kt][0])])
     sys.stdout.write(toml(x[:len(names)], None, per_type, kind=kind))
