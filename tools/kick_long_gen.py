@@ -394,6 +394,13 @@ def toml(x, header=None, overrides=None, kind="chamber"):
             missing = sorted(set(j) - set(jt))
             if missing:
                 raise ValueError(f"type {t}'s frame {name} leaves {missing} at the default's")
+    kinds = {t: xt[0] for t, xt in (overrides or {}).items()
+             if isinstance(xt, tuple) and xt[0] != kind}
+    for t, kt in sorted(kinds.items()):
+        header = header.rstrip("\n") + (
+            f"\n# Type {t} plays the {kt} kind's motion (tools/kick_long_gen.py --kind {kt}) as"
+            f"\n# its frame overrides; a kind without a catch frame holds {CATCH_HOLD} s there"
+            "\n# (taken from its follow: the same motion).\n")
     out = [header.rstrip("\n"), 'name = "kick_long"',
            'description = "long keyframe kick with the left foot (mirrored for the right)"',
            'interpolation = "smooth"', ""]
