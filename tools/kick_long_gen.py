@@ -270,6 +270,100 @@ def frames_of_lunge(x):
     return framed(p, middle)
 
 
+# The catch kick (session 7, lead B): the thrust kick with a "catch" frame
+# between the strike and the follow. Session 6's fastest thrust genome
+# (tools/kick_long_fastest_foot.json: foot 3.6-4.0 m/s, 7.7 m) fell every
+# time after the contact; the kick bench's trace (session 7) showed how:
+# the strike rocks the torso back (about 16 deg) and toward the kicking
+# side, the kicking foot comes down 0.3-0.4 m in front but crossed in
+# toward the support foot's line (the strike's kicking yaw-pitch of -38 deg
+# swings it inward: 4 cm between the feet' centre lines), and 0.9-1.3 s
+# after the contact the body falls sideways over the kicking side, where
+# no foot is. The ball has left by the strike frame's end, so everything
+# after it is free: the catch frame puts the kicking foot down in front and
+# out to its own side (its hip yaw-pitch back, its hip abducted: a wide
+# base along the fall), both legs bent to absorb (a lunge is no fall while
+# the torso centre stays over 0.25 m), the support hip and lean catching
+# the pitch, the arms out sideways against the roll; then the follow holds
+# it, and the recover and shift_back (with longer bounds) return slowly.
+# The first 31 genes are the thrust genome's (a thrust genome with these
+# genes appended plays the thrust motion plus the catch frame).
+NAMES_CATCH = NAMES_THRUST + ["c_dur", "c_hip", "c_knee", "c_ankle", "c_kroll", "c_kyaw",
+                              "c_sup_hip", "c_sup_knee", "c_lean", "c_roll",
+                              "c_karm", "c_sarm", "rec_w"]
+# a start near the thrust motion's end of strike with the kicking foot
+# brought forward, flat and outward
+X0_CATCH = X0_THRUST + [0.12, 45.0, -40.0, 0.0, 8.0, 0.0,
+                        15.0, -50.0, 10.0, 0.0,
+                        20.0, 20.0, 1.0]
+LO_CATCH = LO_THRUST + [0.03, -20.0, -120.0, -45.0, -20.0, -45.0,
+                        -25.0, -120.0, -15.0, -15.0,
+                        0.0, 0.0, 0.0]
+HI_CATCH = HI_THRUST + [0.5, 100.0, 0.0, 70.0, 40.0, 0.0,
+                        70.0, 0.0, 40.0, 20.0,
+                        90.0, 90.0, 1.0]
+# a slower return than the thrust kind allows: recover and shift_back up
+# to 2 s each
+HI_CATCH[NAMES_CATCH.index("recover_dur")] = 2.0
+HI_CATCH[NAMES_CATCH.index("back_dur")] = 2.0
+
+
+def catch_frame(p, r):
+    """The catch frame (after the strike) of the clipped catch genome p,
+    support hip roll r + c_roll: kicking leg (hip, knee, ankle pitch; hip
+    roll, + outward, with the ankle's against it; hip yaw-pitch), support
+    leg (hip, knee, its ankle from the torso lean c_lean), the shoulders
+    rolled out (c_karm on the kicking side, c_sarm on the support side)."""
+    sa = clamp(p["c_lean"] - p["c_sup_hip"] - p["c_sup_knee"], -45, 70)
+    rr = clamp(r + p["c_roll"], -20, 24)
+    return ("catch", p["c_dur"], True, dict(
+        left_hip_pitch=p["c_hip"], left_knee_pitch=p["c_knee"], left_ankle_pitch=p["c_ankle"],
+        left_hip_roll=p["c_kroll"], left_ankle_roll=-p["c_kroll"], left_hip_yaw_pitch=p["c_kyaw"],
+        right_hip_pitch=p["c_sup_hip"], right_knee_pitch=p["c_sup_knee"], right_ankle_pitch=sa,
+        right_hip_roll=rr, right_ankle_roll=-rr,
+        left_shoulder_roll=p["c_karm"], right_shoulder_roll=-p["c_sarm"]))
+
+
+def recover_rolls(p):
+    """The recover frame's hip and ankle rolls of the catch kind: rec_w of
+    the way from the walk's stand (0: the weight between the feet, where
+    the catch put them) to the shift's (1: over the support foot, as the
+    thrust kind's recover)."""
+    r = p["shift_roll"]
+    k = r - 7.0
+    w = p["rec_w"]
+    left = w * k - (1.0 - w) * STAND["roll"]
+    right = w * r + (1.0 - w) * STAND["roll"]
+    return dict(left_hip_roll=left, right_hip_roll=right,
+                left_ankle_roll=-left, right_ankle_roll=-right)
+
+
+def frames_of_catch(x):
+    """The catch kick's frames for genome x (see NAMES_CATCH): the thrust
+    kick's with the catch frame after the strike."""
+    p = dict(zip(NAMES_CATCH, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_CATCH, HI_CATCH)]))
+    frames = frames_of_thrust(x[:len(NAMES_THRUST)])
+    # frames_of_thrust clips recover_dur / back_dur at the thrust bounds:
+    # the catch kind's longer ones (a slower return) are set here
+    out = []
+    for name, d, sat, j in frames:
+        if name in ("recover", "shift_back"):
+            d = p["recover_dur" if name == "recover" else "back_dur"]
+        if name == "recover":
+            j = dict(j, **recover_rolls(p))
+        out.append((name, d, sat, j))
+        if name == "strike":
+            out.append(catch_frame(p, p["shift_roll"]))
+    return out
+
+
+def catch_of_thrust(x):
+    """The catch genome of thrust genome x (its ball genes after): the
+    catch genes at their start."""
+    n = len(NAMES_THRUST)
+    return list(x[:n]) + X0_CATCH[n:] + list(x[n:])
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -328,22 +422,73 @@ HEADER_LUNGE = """\
 # (keyframe_pass_table in params/kick.toml).
 """
 
+
+HEADER_CATCH = HEADER_WHIP.replace(
+    "# The whip kick:", "# The catch kick (the thrust kick with a catch frame after the\n"
+    "# strike: the kicking foot down in front and outward, both legs bent,\n"
+    "# the arms out):").replace("(--kind whip)", "(--kind catch)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
     "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
     "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
     "lunge": (NAMES_LUNGE, X0_LUNGE, LO_LUNGE, HI_LUNGE, frames_of_lunge, HEADER_LUNGE),
+    "catch": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_catch, HEADER_CATCH),
 }
 
 
+# A kind without a catch frame, written in one file with a catch kind's
+# genome (a type's override), gets a hold frame this long in its place, and
+# its follow that much shorter: the same motion, frame for frame.
+CATCH_HOLD = 0.02
+
+
+def with_catch_hold(frames):
+    """`frames` with a "catch" frame after the strike: as they are if they
+    have one, else a CATCH_HOLD hold taken from the follow."""
+    if any(f[0] == "catch" for f in frames):
+        return frames
+    out = []
+    for name, d, sat, j in frames:
+        if name == "follow":
+            d -= CATCH_HOLD
+        out.append((name, d, sat, j))
+        if name == "strike":
+            out.append(("catch", CATCH_HOLD, True, dict()))
+    return out
+
+
 def toml(x, header=None, overrides=None, kind="chamber"):
-    """The motion file for genome x, with per-type genomes as overrides."""
+    """The motion file for genome x, with per-type genomes as overrides: a
+    genome of `kind`, or a (kind, genome) pair (a type of its own kind: a
+    catch kind's type in a file of another kind, or the reverse, aligns
+    both with with_catch_hold). An override merges over the default frame's
+    joints, so every joint the default frame names must be the type's too:
+    else ValueError."""
     f = lambda d: "{ " + ", ".join(f"{a} = {b:.2f}" for a, b in d.items()) + " }"
     frames_fn = KINDS[kind][4]
     header = KINDS[kind][5] if header is None else header
     frames = frames_fn(x)
-    per_type = {t: frames_fn(xt) for t, xt in (overrides or {}).items()}
+    per_type = {}
+    for t, xt in (overrides or {}).items():
+        kt, xt = xt if isinstance(xt, tuple) else (kind, xt)
+        per_type[t] = KINDS[kt][4](xt)
+    if any(len(fr) != len(frames) for fr in per_type.values()):
+        frames = with_catch_hold(frames)
+        per_type = {t: with_catch_hold(fr) for t, fr in per_type.items()}
+    for t, fr in per_type.items():
+        for (name, _, _, j), (_, _, _, jt) in zip(frames, fr):
+            missing = sorted(set(j) - set(jt))
+            if missing:
+                raise ValueError(f"type {t}'s frame {name} leaves {missing} at the default's")
+    kinds = {t: xt[0] for t, xt in (overrides or {}).items()
+             if isinstance(xt, tuple) and xt[0] != kind}
+    for t, kt in sorted(kinds.items()):
+        header = header.rstrip("\n") + (
+            f"\n# Type {t} plays the {kt} kind's motion (tools/kick_long_gen.py --kind {kt}) as"
+            f"\n# its frame overrides; a kind without a catch frame holds {CATCH_HOLD} s there"
+            "\n# (taken from its follow: the same motion).\n")
     out = [header.rstrip("\n"), 'name = "kick_long"',
            'description = "long keyframe kick with the left foot (mirrored for the right)"',
            'interpolation = "smooth"', ""]
@@ -364,20 +509,25 @@ def toml(x, header=None, overrides=None, kind="chamber"):
 
 
 if __name__ == "__main__":
-    # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE GENOME_FILE]...]
+    # kick_long_gen.py [--kind whip] [GENOME_JSON [TYPE[:KIND] GENOME_FILE]...]
     # (a type's genome file becomes that type's frame overrides; with
-    # --kind lunge a type's file may hold a chamber genome)
+    # :KIND, a genome of that kind: e.g. 0:catch; with --kind lunge a
+    # type's file without :KIND may hold a chamber genome)
     args = sys.argv[1:]
     kind = "chamber"
     if args[:1] == ["--kind"]:
         kind, args = args[1], args[2:]
     names, x0 = KINDS[kind][0], KINDS[kind][1]
     x = json.loads(args[0]) if args else x0
-    per_type = {int(t): json.loads(open(f).read()) for t, f in zip(args[1::2], args[2::2])}
-    if kind == "lunge":
-        # a type that keeps the chamber kick: its chamber genome (and ball
-        # genes) played by the lunge motion's frames (lunge_of_chamber)
-        per_type = {t: lunge_of_chamber(xt[:len(NAMES)]) if len(xt) < len(NAMES_LUNGE) else xt
-                    for t, xt in per_type.items()}
-    per_type = {t: xt[:len(names)] for t, xt in per_type.items()}
+    per_type = {}
+    for t, fn in zip(args[1::2], args[2::2]):
+        t, _, kt = t.partition(":")
+        xt = json.loads(open(fn).read())
+        if not kt and kind == "lunge" and len(xt) < len(NAMES_LUNGE):
+            # a type that keeps the chamber kick: its chamber genome (and
+            # ball genes) played by the lunge motion's frames
+            # (lunge_of_chamber)
+            xt = lunge_of_chamber(xt[:len(NAMES)])
+        kt = kt or kind
+        per_type[int(t)] = (kt, xt[:len(KINDS[kt][0])])
     sys.stdout.write(toml(x[:len(names)], None, per_type, kind=kind))
