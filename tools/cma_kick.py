@@ -38,6 +38,15 @@ BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
 BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.09, -0.08, -15.0], [0.2, 0.08, 30.0]
 
 
+def ball_bounds(kind):
+    """The ball genes' lower and upper bounds for a motion kind: the step-in
+    stands farther back (kick_long_gen.STEPIN_BALL_HI)."""
+    hi = list(BALL_HI)
+    if kind == "stepin":
+        hi[0] = gen.STEPIN_BALL_HI
+    return list(BALL_LO), hi
+
+
 def with_type_values(text, robot_type, values):
     """`text` (a params file) with `values` set in its [type.N] block: the
     block's own lines of those names replaced, or a new block appended (a
@@ -72,7 +81,7 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
         else:
             fh.write(gen.toml(base[:n], None, {robot_type: x[:n]}, kind=kind))
     text = kick_toml if kick_toml is not None else open(f"{root}/params/kick.toml").read()
-    ball = [min(max(v, lo), hi) for v, lo, hi in zip(x[n:], BALL_LO, BALL_HI)]
+    ball = [min(max(v, lo), hi) for v, lo, hi in zip(x[n:], *ball_bounds(kind))]
     if base is None:
         for name, v in zip(BALL, ball):
             text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
@@ -152,7 +161,8 @@ def main():
     args.kick_toml = open(f"{args.root}/params/kick.toml").read()
     os.makedirs(args.out, exist_ok=True)
     knames, kx0, klo, khi = gen.KINDS[args.kind][:4]
-    lo, hi = klo + BALL_LO, khi + BALL_HI
+    blo, bhi = ball_bounds(args.kind)
+    lo, hi = klo + blo, khi + bhi
     x0 = json.loads(open(args.start).read()) if args.start else kx0 + BALL_X0
     base = json.loads(open(args.base).read()) if args.base else None
 

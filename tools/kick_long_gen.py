@@ -282,6 +282,83 @@ def catch_of_thrust(x):
     return list(x[:n]) + X0_CATCH[n:] + list(x[n:])
 
 
+# The step-in kick (session 7, lead C): the catch kick begun with a step.
+# The standing kicks start with the body at rest (torso 0.0-0.2 m/s
+# forward at the contact, the kick bench's trace) and the body's speed adds
+# to the foot's one for one; a human shot takes much of its power from the
+# run-up. So the robot stands farther back (the ball genes' distance, up to
+# STEPIN_BALL_HI) and the catch kick's "shift" frame becomes two frames:
+#   lift   the weight onto the LEFT (kicking) foot by the hip and ankle
+#          rolls (the shift's mirrored, l_roll), the right (support) leg's
+#          thigh forward and knee folded (l_hip, l_knee, its sole level), the
+#          left leg's hip and knee (l_ship, l_sknee) with the torso leaning
+#          l_lean forward: the body starts to fall forward over the left foot
+#   plant  the right foot down ahead (p_hip, p_knee), the left leg behind
+#          (p_bhip, p_bknee), both soles level for the torso lean p_lean,
+#          the weight onto the right foot by the shift's rolls (shift_roll)
+#          in shift_dur: the body goes on over the planted support foot
+# then the catch kick's windup (the kicking leg, now behind, folds back),
+# strike, catch, follow, recover and shift_back. The first 40 genes are the
+# catch genome's (shift_dur is the plant's duration).
+NAMES_STEPIN = NAMES_CATCH + ["l_dur", "l_roll", "l_hip", "l_knee", "l_ship", "l_sknee", "l_lean",
+                              "p_hip", "p_knee", "p_bhip", "p_bknee", "p_lean"]
+# a start: a short step (right thigh 45 deg forward, knee 70 deg folded),
+# the pelvis over the left foot, then the right foot planted about 8 cm
+# ahead of the stand's place with the left leg behind
+X0_STEPIN = X0_CATCH + [0.25, 10.0, 45.0, -70.0, 20.0, -50.0, 8.0,
+                        35.0, -45.0, 10.0, -45.0, 10.0]
+LO_STEPIN = LO_CATCH + [0.08, 0.0, 0.0, -120.0, -20.0, -110.0, -10.0,
+                        -10.0, -110.0, -30.0, -110.0, -10.0]
+HI_STEPIN = HI_CATCH + [0.6, 22.0, 80.0, -10.0, 60.0, 0.0, 35.0,
+                        70.0, 0.0, 50.0, 0.0, 35.0]
+# the ball place's farthest distance for the step-in (cma_kick.py's ball
+# genes): the support foot steps about 0.1 m toward it
+STEPIN_BALL_HI = 0.40
+
+
+def level(lean, hip, knee):
+    """The ankle pitch that keeps a sole level under a torso leaning `lean`
+    forward (hip + knee + ankle = lean), within the joint's range."""
+    return clamp(lean - hip - knee, -45, 70)
+
+
+def step_frames(p):
+    """The step-in's lift and plant frames of the clipped step-in genome p
+    (see NAMES_STEPIN)."""
+    lr = p["l_roll"]
+    lift = dict(
+        left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr, right_ankle_roll=lr - 7.0,
+        right_hip_pitch=p["l_hip"], right_knee_pitch=p["l_knee"],
+        right_ankle_pitch=level(p["l_lean"], p["l_hip"], p["l_knee"]),
+        left_hip_pitch=p["l_ship"], left_knee_pitch=p["l_sknee"],
+        left_ankle_pitch=level(p["l_lean"], p["l_ship"], p["l_sknee"]), hip_yaw_pitch=0)
+    r = p["shift_roll"]
+    k = r - 7.0
+    plant = dict(
+        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+        right_hip_pitch=p["p_hip"], right_knee_pitch=p["p_knee"],
+        right_ankle_pitch=level(p["p_lean"], p["p_hip"], p["p_knee"]),
+        left_hip_pitch=p["p_bhip"], left_knee_pitch=p["p_bknee"],
+        left_ankle_pitch=level(p["p_lean"], p["p_bhip"], p["p_bknee"]), hip_yaw_pitch=0)
+    return [("lift", p["l_dur"], True, lift), ("plant", p["shift_dur"], True, plant)]
+
+
+def frames_of_stepin(x):
+    """The step-in kick's frames for genome x (see NAMES_STEPIN): the catch
+    kick's with its shift frame replaced by the lift and the plant."""
+    p = dict(zip(NAMES_STEPIN, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_STEPIN, HI_STEPIN)]))
+    frames = frames_of_catch(x[:len(NAMES_CATCH)])
+    assert frames[0][0] == "shift"
+    return step_frames(p) + frames[1:]
+
+
+def stepin_of_catch(x):
+    """The step-in genome of catch genome x (its ball genes after): the
+    step genes at their start."""
+    n = len(NAMES_CATCH)
+    return list(x[:n]) + X0_STEPIN[n:] + list(x[n:])
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -325,12 +402,23 @@ HEADER_CATCH = HEADER_WHIP.replace(
     "# strike: the kicking foot down in front and outward, both legs bent,\n"
     "# the arms out):").replace("(--kind whip)", "(--kind catch)")
 
+HEADER_STEPIN = HEADER_WHIP.replace(
+    "# The whip kick: shift the weight onto the right foot, windup",
+    "# The step-in kick (the catch kick begun with a step): lift (the weight\n"
+    "# onto the left foot, the right foot up and forward), plant (the right\n"
+    "# foot down ahead, the weight onto it, the body moving on over it),\n"
+    "# windup").replace(
+    "follow, recover, back to the walk's stand.", "catch (the kicking foot down\n"
+    "# in front and outward), follow, recover, back to the walk's stand.").replace(
+    "(--kind whip)", "(--kind stepin)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
     "whip": (NAMES_WHIP, X0_WHIP, LO_WHIP, HI_WHIP, frames_of_whip, HEADER_WHIP),
     "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
     "catch": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_catch, HEADER_CATCH),
+    "stepin": (NAMES_STEPIN, X0_STEPIN, LO_STEPIN, HI_STEPIN, frames_of_stepin, HEADER_STEPIN),
 }
 
 

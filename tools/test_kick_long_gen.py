@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Tests of tools/kick_long_gen.py's catch kind (session 7):
+"""Tests of tools/kick_long_gen.py's catch and step-in kinds (session 7):
 python3 -m unittest discover -s tools -p 'test_*.py'"""
+import os
 import random
+import re
+import tempfile
 import unittest
 
 import kick_long_gen as gen
@@ -67,6 +70,87 @@ class CatchKind(unittest.TestCase):
         self.assertIn("(--kind catch)", text)
         self.assertEqual(text.count("[[frame]]"), 7)
         self.assertIn("types = [3]", text)
+
+
+class StepinKind(unittest.TestCase):
+    def test_stepin_is_the_catch_motion_begun_with_lift_and_plant(self):
+        r = random.Random(11)
+        n = len(gen.NAMES_CATCH)
+        for _ in range(200):
+            catch = random_genome(r, gen.LO_CATCH, gen.HI_CATCH)
+            stepin = gen.stepin_of_catch(catch)
+            frames = gen.frames_of_stepin(stepin)
+            catch_frames = gen.frames_of_catch(catch)
+            self.assertEqual([f[0] for f in frames[:2]], ["lift", "plant"])
+            self.assertEqual(frames[2:], catch_frames[1:])
+            self.assertEqual(stepin[:n], catch)
+            # the plant has the shift's duration and weight shift (rolls)
+            shift, plant = catch_frames[0], frames[1]
+            self.assertEqual(plant[1], shift[1])
+            for j in ("left_hip_roll", "right_hip_roll", "left_ankle_roll", "right_ankle_roll"):
+                self.assertEqual(plant[3][j], shift[3][j])
+
+    def test_stepin_of_catch_keeps_the_ball_genes_after_the_motion(self):
+        catch = list(gen.X0_CATCH) + [0.3, -0.02, 8.0]
+        stepin = gen.stepin_of_catch(catch)
+        self.assertEqual(len(stepin), len(gen.NAMES_STEPIN) + 3)
+        self.assertEqual(stepin[-3:], [0.3, -0.02, 8.0])
+        self.assertEqual(stepin[len(gen.NAMES_CATCH):len(gen.NAMES_STEPIN)],
+                         gen.X0_STEPIN[len(gen.NAMES_CATCH):])
+
+    def test_step_frames_keep_the_soles_level_and_lift_the_support_foot(self):
+        r = random.Random(13)
+        for _ in range(300):
+            x = random_genome(r, gen.LO_STEPIN, gen.HI_STEPIN)
+            p = dict(zip(gen.NAMES_STEPIN, x))
+            lift, plant = gen.step_frames(p)
+            for (_, _, _, j), lean in ((lift, p["l_lean"]), (plant, p["p_lean"])):
+                self.assertEqual(j["left_ankle_roll"], -j["left_hip_roll"])
+                self.assertEqual(j["right_ankle_roll"], -j["right_hip_roll"])
+                for side in ("left", "right"):
+                    a = j[side + "_ankle_pitch"]
+                    if -45 < a < 70:
+                        self.assertAlmostEqual(j[side + "_hip_pitch"] + j[side + "_knee_pitch"] + a,
+                                               lean)
+            # the lift rolls the weight onto the left foot: the shift's rolls
+            # mirrored (the shift's right hip roll r is the lift's -left one)
+            j = lift[3]
+            self.assertEqual(j["left_hip_roll"], -p["l_roll"])
+            self.assertEqual(j["right_hip_roll"], 7.0 - p["l_roll"])
+            self.assertEqual((lift[1], plant[1]), (p["l_dur"], p["shift_dur"]))
+
+    def test_out_of_bounds_step_genes_are_clipped(self):
+        x = list(gen.X0_STEPIN)
+        x[gen.NAMES_STEPIN.index("l_dur")] = 5.0
+        x[gen.NAMES_STEPIN.index("p_hip")] = -90.0
+        frames = gen.frames_of_stepin(x)
+        self.assertEqual(frames[0][1], gen.HI_STEPIN[gen.NAMES_STEPIN.index("l_dur")])
+        self.assertEqual(frames[1][3]["right_hip_pitch"],
+                         gen.LO_STEPIN[gen.NAMES_STEPIN.index("p_hip")])
+
+    def test_toml_writes_the_step_frames(self):
+        r = random.Random(17)
+        x = random_genome(r, gen.LO_STEPIN, gen.HI_STEPIN)
+        text = gen.toml(x, kind="stepin")
+        self.assertIn("(--kind stepin)", text)
+        self.assertEqual(text.count("[[frame]]"), 8)
+        self.assertLess(text.index('name = "lift"'), text.index('name = "plant"'))
+        self.assertLess(text.index('name = "plant"'), text.index('name = "windup"'))
+        self.assertNotIn('name = "shift"', text)
+
+
+class StepinBallPlace(unittest.TestCase):
+    def test_the_stepin_stands_farther_back_than_the_other_kinds_may(self):
+        import cma_kick
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        for kind, x0, want in (("stepin", gen.X0_STEPIN, 0.3), ("catch", gen.X0_CATCH, 0.2)):
+            with tempfile.TemporaryDirectory() as d:
+                cma_kick.make_data(root, d, list(x0) + [0.3, 0.0, 5.0], kind=kind)
+                text = open(f"{d}/params/kick.toml").read()
+                v = float(re.search(r"(?m)^long_dist_to_ball = (.*)$", text).group(1))
+                self.assertAlmostEqual(v, want)
+                motion = open(f"{d}/motions/kick_long.toml").read()
+                self.assertEqual('name = "lift"' in motion, kind == "stepin")
 
 
 if __name__ == "__main__":
