@@ -21,7 +21,7 @@ forward lean):
 The ball's place relative to the kicking foot is tuned with the motion
 (cma_kick.py's BALL genes).
 """
-import json, sys
+import json, math, sys
 
 NAMES = ["shift_roll", "shift_dur", "sup_hip", "sup_knee",
          "ch_hip", "ch_knee", "ch_ankle", "ch_dur", "ch_sup_hip", "ch_sup_knee", "ch_lean", "ch_roll",
@@ -287,59 +287,77 @@ def catch_of_thrust(x):
 # forward at the contact, the kick bench's trace) and the body's speed adds
 # to the foot's one for one; a human shot takes much of its power from the
 # run-up. So the robot stands farther back (the ball genes' distance, up to
-# STEPIN_BALL_HI) and the catch kick's "shift" frame becomes two frames:
+# STEPIN_BALL_HI) and the catch kick's "shift" frame becomes two frames,
+# each leg's sole placed by its place relative to the hip (leg_angles: the
+# sagittal two-link leg, so that a search moves feet, not joint angles,
+# and both soles stay level and at one depth, the pelvis level):
 #   lift   the weight onto the LEFT (kicking) foot by the hip and ankle
-#          rolls (the shift's mirrored, l_roll), the right (support) leg's
-#          thigh forward and knee folded (l_hip, l_knee, its sole level), the
-#          left leg's hip and knee (l_ship, l_sknee) with the torso leaning
-#          l_lean forward: the body starts to fall forward over the left foot
-#   plant  the right foot down ahead (p_hip, p_knee), the left leg behind
-#          (p_bhip, p_bknee), both soles level for the torso lean p_lean,
-#          the weight onto the right foot by the shift's rolls (shift_roll)
-#          in shift_dur: the body goes on over the planted support foot
+#          rolls (the shift's mirrored, l_roll), the left sole l_x ahead of
+#          the hip (m, - behind) at the depth l_h under it, the right
+#          (support) sole l_sx ahead and l_lift higher, the torso leaning
+#          l_lean forward
+#   plant  the right sole down p_fx ahead of the hip, the left p_bx (behind:
+#          the pelvis moved forward over the left foot), the right sole
+#          p_h under the hip and the left p_h + p_dh, the torso leaning
+#          p_lean, the weight onto the right foot by the shift's rolls
+#          (shift_roll) in shift_dur (live, the longer support leg of
+#          p_dh = -0.014 m stood where one of equal depths fell sideways)
 # then the catch kick's windup (the kicking leg, now behind, folds back),
 # strike, catch, follow, recover and shift_back. The first 40 genes are the
 # catch genome's (shift_dur is the plant's duration).
-NAMES_STEPIN = NAMES_CATCH + ["l_dur", "l_roll", "l_hip", "l_knee", "l_ship", "l_sknee", "l_lean",
-                              "p_hip", "p_knee", "p_bhip", "p_bknee", "p_lean"]
-# a start: a short step (right thigh 45 deg forward, knee 70 deg folded),
-# the pelvis over the left foot, then the right foot planted about 8 cm
-# ahead of the stand's place with the left leg behind
-X0_STEPIN = X0_CATCH + [0.25, 10.0, 45.0, -70.0, 20.0, -50.0, 8.0,
-                        35.0, -45.0, 10.0, -45.0, 10.0]
-LO_STEPIN = LO_CATCH + [0.08, 0.0, 0.0, -120.0, -20.0, -110.0, -10.0,
-                        -10.0, -110.0, -30.0, -110.0, -10.0]
-HI_STEPIN = HI_CATCH + [0.6, 22.0, 80.0, -10.0, 60.0, 0.0, 35.0,
-                        70.0, 0.0, 50.0, 0.0, 35.0]
+NAMES_STEPIN = NAMES_CATCH + ["l_dur", "l_roll", "l_x", "l_h", "l_sx", "l_lift", "l_lean",
+                              "p_fx", "p_bx", "p_h", "p_lean", "p_dh"]
+# a start (a short step that stood live): the weight over the left foot,
+# the right sole 1.3 cm up, then planted 0.7 cm ahead of the hip with the
+# left 7.3 cm behind and 1.4 cm higher
+X0_STEPIN = X0_CATCH + [0.25, 10.0, -0.043, 0.179, 0.004, 0.013, 8.0,
+                        0.007, -0.073, 0.187, 10.0, -0.014]
+LO_STEPIN = LO_CATCH + [0.08, 0.0, -0.12, 0.12, -0.12, 0.0, -10.0,
+                        -0.12, -0.12, 0.12, -10.0, -0.04]
+HI_STEPIN = HI_CATCH + [0.6, 22.0, 0.12, 0.195, 0.12, 0.06, 35.0,
+                        0.12, 0.12, 0.195, 35.0, 0.04]
 # the ball place's farthest distance for the step-in (cma_kick.py's ball
 # genes): the support foot steps about 0.1 m toward it
 STEPIN_BALL_HI = 0.40
+# the NAO's thigh and shin, m (the hip-knee and knee-ankle offsets of the
+# server's nao.rsg)
+THIGH, SHIN = 0.100, 0.1029
 
 
-def level(lean, hip, knee):
-    """The ankle pitch that keeps a sole level under a torso leaning `lean`
-    forward (hip + knee + ankle = lean), within the joint's range."""
-    return clamp(lean - hip - knee, -45, 70)
+def leg_angles(x, h, lean):
+    """Hip, knee and ankle pitch (deg) that put a leg's sole x ahead of the
+    hip (m, world frame, - behind) and h under it with the torso leaning
+    `lean` (deg) forward and the sole level (hip + knee + ankle = lean).
+    Out of reach, the leg is straight toward the point; the knee bends
+    backward only (knee <= 0), the ankle stays in its range."""
+    d = min(math.hypot(x, h), THIGH + SHIN - 1e-9)
+    c = (d * d - THIGH * THIGH - SHIN * SHIN) / (2 * THIGH * SHIN)
+    bend = math.acos(clamp(c, -1.0, 1.0))
+    thigh = math.atan2(x, h) + math.atan2(SHIN * math.sin(bend), THIGH + SHIN * math.cos(bend))
+    hip = math.degrees(thigh) + lean
+    knee = -math.degrees(bend)
+    return hip, knee, clamp(lean - hip - knee, -45, 70)
 
 
 def step_frames(p):
     """The step-in's lift and plant frames of the clipped step-in genome p
     (see NAMES_STEPIN)."""
+    def legs(left, right, lean):
+        j = {}
+        for side, (x, h) in (("left", left), ("right", right)):
+            a = leg_angles(x, h, lean)
+            j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
+                      side + "_ankle_pitch": a[2]})
+        return j
     lr = p["l_roll"]
-    lift = dict(
-        left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr, right_ankle_roll=lr - 7.0,
-        right_hip_pitch=p["l_hip"], right_knee_pitch=p["l_knee"],
-        right_ankle_pitch=level(p["l_lean"], p["l_hip"], p["l_knee"]),
-        left_hip_pitch=p["l_ship"], left_knee_pitch=p["l_sknee"],
-        left_ankle_pitch=level(p["l_lean"], p["l_ship"], p["l_sknee"]), hip_yaw_pitch=0)
+    lift = dict(left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr,
+                right_ankle_roll=lr - 7.0, hip_yaw_pitch=0)
+    lift.update(legs((p["l_x"], p["l_h"]), (p["l_sx"], p["l_h"] - p["l_lift"]), p["l_lean"]))
     r = p["shift_roll"]
     k = r - 7.0
-    plant = dict(
-        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        right_hip_pitch=p["p_hip"], right_knee_pitch=p["p_knee"],
-        right_ankle_pitch=level(p["p_lean"], p["p_hip"], p["p_knee"]),
-        left_hip_pitch=p["p_bhip"], left_knee_pitch=p["p_bknee"],
-        left_ankle_pitch=level(p["p_lean"], p["p_bhip"], p["p_bknee"]), hip_yaw_pitch=0)
+    plant = dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+                 hip_yaw_pitch=0)
+    plant.update(legs((p["p_bx"], p["p_h"] + p["p_dh"]), (p["p_fx"], p["p_h"]), p["p_lean"]))
     return [("lift", p["l_dur"], True, lift), ("plant", p["shift_dur"], True, plant)]
 
 

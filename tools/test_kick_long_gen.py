@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Tests of tools/kick_long_gen.py's catch and step-in kinds (session 7):
 python3 -m unittest discover -s tools -p 'test_*.py'"""
+import math
 import os
 import random
 import re
@@ -122,11 +123,35 @@ class StepinKind(unittest.TestCase):
     def test_out_of_bounds_step_genes_are_clipped(self):
         x = list(gen.X0_STEPIN)
         x[gen.NAMES_STEPIN.index("l_dur")] = 5.0
-        x[gen.NAMES_STEPIN.index("p_hip")] = -90.0
+        x[gen.NAMES_STEPIN.index("p_fx")] = -3.0
         frames = gen.frames_of_stepin(x)
         self.assertEqual(frames[0][1], gen.HI_STEPIN[gen.NAMES_STEPIN.index("l_dur")])
-        self.assertEqual(frames[1][3]["right_hip_pitch"],
-                         gen.LO_STEPIN[gen.NAMES_STEPIN.index("p_hip")])
+        p = dict(zip(gen.NAMES_STEPIN, gen.X0_STEPIN))
+        want = gen.leg_angles(gen.LO_STEPIN[gen.NAMES_STEPIN.index("p_fx")], p["p_h"], p["p_lean"])
+        self.assertAlmostEqual(frames[1][3]["right_hip_pitch"], want[0])
+
+    def test_leg_angles_put_the_sole_where_asked(self):
+        """Forward kinematics of the angles gives the point back (in reach),
+        and the walk's stand (hip 25.2, knee -65.4, ankle 40.2) is its own
+        sole place's answer."""
+        r = random.Random(19)
+        for _ in range(300):
+            x, h, lean = r.uniform(-0.12, 0.12), r.uniform(0.12, 0.195), r.uniform(-10, 35)
+            if math.hypot(x, h) > gen.THIGH + gen.SHIN - 1e-4:
+                continue
+            hip, knee, ankle = gen.leg_angles(x, h, lean)
+            t, q = math.radians(hip - lean), math.radians(knee)
+            self.assertAlmostEqual(gen.THIGH * math.sin(t) + gen.SHIN * math.sin(t + q), x)
+            self.assertAlmostEqual(gen.THIGH * math.cos(t) + gen.SHIN * math.cos(t + q), h)
+            self.assertLessEqual(knee, 0.0)
+        t, q = math.radians(25.2), math.radians(-65.4)
+        x = gen.THIGH * math.sin(t) + gen.SHIN * math.sin(t + q)
+        h = gen.THIGH * math.cos(t) + gen.SHIN * math.cos(t + q)
+        for a, b in zip(gen.leg_angles(x, h, 0.0), (25.2, -65.4, 40.2)):
+            self.assertAlmostEqual(a, b)
+        # out of reach: a straight leg, no error
+        hip, knee, _ = gen.leg_angles(0.0, 1.0, 0.0)
+        self.assertAlmostEqual(knee, 0.0, places=1)
 
     def test_toml_writes_the_step_frames(self):
         r = random.Random(17)
