@@ -21,7 +21,7 @@ forward lean):
 The ball's place relative to the kicking foot is tuned with the motion
 (cma_kick.py's BALL genes).
 """
-import json, sys
+import json, math, sys
 
 NAMES = ["shift_roll", "shift_dur", "sup_hip", "sup_knee",
          "ch_hip", "ch_knee", "ch_ankle", "ch_dur", "ch_sup_hip", "ch_sup_knee", "ch_lean", "ch_roll",
@@ -364,6 +364,101 @@ def catch_of_thrust(x):
     return list(x[:n]) + X0_CATCH[n:] + list(x[n:])
 
 
+# The step-in kick (session 7, lead C): the catch kick begun with a step.
+# The standing kicks start with the body at rest (torso 0.0-0.2 m/s
+# forward at the contact, the kick bench's trace) and the body's speed adds
+# to the foot's one for one; a human shot takes much of its power from the
+# run-up. So the robot stands farther back (the ball genes' distance, up to
+# STEPIN_BALL_HI) and the catch kick's "shift" frame becomes two frames,
+# each leg's sole placed by its place relative to the hip (leg_angles: the
+# sagittal two-link leg, so that a search moves feet, not joint angles,
+# and both soles stay level and at one depth, the pelvis level):
+#   lift   the weight onto the LEFT (kicking) foot by the hip and ankle
+#          rolls (the shift's mirrored, l_roll), the left sole l_x ahead of
+#          the hip (m, - behind) at the depth l_h under it, the right
+#          (support) sole l_sx ahead and l_lift higher, the torso leaning
+#          l_lean forward
+#   plant  the right sole down p_fx ahead of the hip, the left p_bx (behind:
+#          the pelvis moved forward over the left foot), the right sole
+#          p_h under the hip and the left p_h + p_dh, the torso leaning
+#          p_lean, the weight onto the right foot by the shift's rolls
+#          (shift_roll) in shift_dur (live, the longer support leg of
+#          p_dh = -0.014 m stood where one of equal depths fell sideways)
+# then the catch kick's windup (the kicking leg, now behind, folds back),
+# strike, catch, follow, recover and shift_back. The first 40 genes are the
+# catch genome's (shift_dur is the plant's duration).
+NAMES_STEPIN = NAMES_CATCH + ["l_dur", "l_roll", "l_x", "l_h", "l_sx", "l_lift", "l_lean",
+                              "p_fx", "p_bx", "p_h", "p_lean", "p_dh"]
+# a start (a short step that stood live): the weight over the left foot,
+# the right sole 1.3 cm up, then planted 0.7 cm ahead of the hip with the
+# left 7.3 cm behind and 1.4 cm higher
+X0_STEPIN = X0_CATCH + [0.25, 10.0, -0.043, 0.179, 0.004, 0.013, 8.0,
+                        0.007, -0.073, 0.187, 10.0, -0.014]
+LO_STEPIN = LO_CATCH + [0.08, 0.0, -0.12, 0.12, -0.12, 0.0, -10.0,
+                        -0.12, -0.12, 0.12, -10.0, -0.04]
+HI_STEPIN = HI_CATCH + [0.6, 22.0, 0.12, 0.195, 0.12, 0.06, 35.0,
+                        0.12, 0.12, 0.195, 35.0, 0.04]
+# the ball place's farthest distance for the step-in (cma_kick.py's ball
+# genes): the support foot steps about 0.1 m toward it
+STEPIN_BALL_HI = 0.40
+# the NAO's thigh and shin, m (the hip-knee and knee-ankle offsets of the
+# server's nao.rsg)
+THIGH, SHIN = 0.100, 0.1029
+
+
+def leg_angles(x, h, lean):
+    """Hip, knee and ankle pitch (deg) that put a leg's sole x ahead of the
+    hip (m, world frame, - behind) and h under it with the torso leaning
+    `lean` (deg) forward and the sole level (hip + knee + ankle = lean).
+    Out of reach, the leg is straight toward the point; the knee bends
+    backward only (knee <= 0), the ankle stays in its range."""
+    d = min(math.hypot(x, h), THIGH + SHIN - 1e-9)
+    c = (d * d - THIGH * THIGH - SHIN * SHIN) / (2 * THIGH * SHIN)
+    bend = math.acos(clamp(c, -1.0, 1.0))
+    thigh = math.atan2(x, h) + math.atan2(SHIN * math.sin(bend), THIGH + SHIN * math.cos(bend))
+    hip = math.degrees(thigh) + lean
+    knee = -math.degrees(bend)
+    return hip, knee, clamp(lean - hip - knee, -45, 70)
+
+
+def step_frames(p):
+    """The step-in's lift and plant frames of the clipped step-in genome p
+    (see NAMES_STEPIN)."""
+    def legs(left, right, lean):
+        j = {}
+        for side, (x, h) in (("left", left), ("right", right)):
+            a = leg_angles(x, h, lean)
+            j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
+                      side + "_ankle_pitch": a[2]})
+        return j
+    lr = p["l_roll"]
+    lift = dict(left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr,
+                right_ankle_roll=lr - 7.0, hip_yaw_pitch=0)
+    lift.update(legs((p["l_x"], p["l_h"]), (p["l_sx"], p["l_h"] - p["l_lift"]), p["l_lean"]))
+    r = p["shift_roll"]
+    k = r - 7.0
+    plant = dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+                 hip_yaw_pitch=0)
+    plant.update(legs((p["p_bx"], p["p_h"] + p["p_dh"]), (p["p_fx"], p["p_h"]), p["p_lean"]))
+    return [("lift", p["l_dur"], True, lift), ("plant", p["shift_dur"], True, plant)]
+
+
+def frames_of_stepin(x):
+    """The step-in kick's frames for genome x (see NAMES_STEPIN): the catch
+    kick's with its shift frame replaced by the lift and the plant."""
+    p = dict(zip(NAMES_STEPIN, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_STEPIN, HI_STEPIN)]))
+    frames = frames_of_catch(x[:len(NAMES_CATCH)])
+    assert frames[0][0] == "shift"
+    return step_frames(p) + frames[1:]
+
+
+def stepin_of_catch(x):
+    """The step-in genome of catch genome x (its ball genes after): the
+    step genes at their start."""
+    n = len(NAMES_CATCH)
+    return list(x[:n]) + X0_STEPIN[n:] + list(x[n:])
+
+
 HEADER = """\
 # The long kick (skills::kick::long_kick): a keyframe motion for the LEFT
 # foot, played mirrored for the right. Degrees; format in skills::keyframe.
@@ -428,6 +523,16 @@ HEADER_CATCH = HEADER_WHIP.replace(
     "# strike: the kicking foot down in front and outward, both legs bent,\n"
     "# the arms out):").replace("(--kind whip)", "(--kind catch)")
 
+HEADER_STEPIN = HEADER_WHIP.replace(
+    "# The whip kick: shift the weight onto the right foot, windup",
+    "# The step-in kick (the catch kick begun with a step): lift (the weight\n"
+    "# onto the left foot, the right foot up and forward), plant (the right\n"
+    "# foot down ahead, the weight onto it, the body moving on over it),\n"
+    "# windup").replace(
+    "follow, recover, back to the walk's stand.", "catch (the kicking foot down\n"
+    "# in front and outward), follow, recover, back to the walk's stand.").replace(
+    "(--kind whip)", "(--kind stepin)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
@@ -435,6 +540,7 @@ KINDS = {
     "thrust": (NAMES_THRUST, X0_THRUST, LO_THRUST, HI_THRUST, frames_of_thrust, HEADER_THRUST),
     "lunge": (NAMES_LUNGE, X0_LUNGE, LO_LUNGE, HI_LUNGE, frames_of_lunge, HEADER_LUNGE),
     "catch": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_catch, HEADER_CATCH),
+    "stepin": (NAMES_STEPIN, X0_STEPIN, LO_STEPIN, HI_STEPIN, frames_of_stepin, HEADER_STEPIN),
 }
 
 
