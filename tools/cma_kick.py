@@ -72,7 +72,10 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
             os.symlink(f"{root}/{d}", f"{folder}/{d}")
     for sub, own in (("params", "kick.toml"), ("motions", "kick_long.toml")):
         for f in os.listdir(f"{root}/{sub}"):
-            if f != own and not os.path.exists(f"{folder}/{sub}/{f}"):
+            # a type's own long-kick file (motions/kick_long.typeN.toml)
+            # would play in place of the searched motion: left out
+            if f != own and not f.startswith("kick_long.type") \
+                    and not os.path.exists(f"{folder}/{sub}/{f}"):
                 os.symlink(f"{root}/{sub}/{f}", f"{folder}/{sub}/{f}")
     n = len(gen.KINDS[kind][0])
     with open(f"{folder}/motions/kick_long.toml", "w") as fh:

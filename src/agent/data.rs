@@ -26,7 +26,8 @@ pub struct PlayerData {
     pub formation: BeamFormation,
     pub walk: WalkParameterSet,
     pub kick: KickParameterSet,
-    /// The long keyframe kick, `DIR/motions/kick_long.toml`.
+    /// The long keyframe kick, `DIR/motions/kick_long.toml` and the types'
+    /// own `DIR/motions/kick_long.typeN.toml`.
     pub long_kick: LongKickMotion,
     pub joint_control: JointControlGains,
     pub walk_to: WalkToParams,

@@ -83,6 +83,9 @@ pub struct KickBehaviour {
     /// approach tolerances (the IK kick's with its own wanted ball place).
     long: Option<(LongKickMotion, RobotType)>,
     long_tolerances: Tolerances,
+    /// The keyframe passes' tolerances: the long kick's, from
+    /// `keyframe_pass_place` when a type's long kick has its own place.
+    pass_tolerances: Tolerances,
     /// The approach deltas both tolerances were made with.
     deltas: [f64; 8],
     /// The keyframe kick under way.
@@ -108,6 +111,7 @@ impl KickBehaviour {
         KickBehaviour {
             tolerances: Tolerances::from_parameters(skill.parameters()),
             long_tolerances: long_tolerances(skill.parameters(), [0.0; 8]),
+            pass_tolerances: pass_tolerances(skill.parameters(), [0.0; 8]),
             deltas: [0.0; 8],
             long: None,
             keyframe: None,
@@ -136,6 +140,7 @@ impl KickBehaviour {
     pub fn set_deltas(&mut self, deltas: [f64; 8]) {
         self.tolerances = Tolerances::from_parameters(self.skill.parameters()).with_deltas(deltas);
         self.long_tolerances = long_tolerances(self.skill.parameters(), deltas);
+        self.pass_tolerances = pass_tolerances(self.skill.parameters(), deltas);
         self.deltas = deltas;
     }
 
@@ -275,10 +280,10 @@ impl KickBehaviour {
                 let heading = world.torso_heading().unwrap_or(0.0);
                 let relative = wrap(order.direction - heading);
                 let stretch = self.keyframe_stretch(order.kind);
-                let mut tolerances = if stretch.is_some() {
-                    self.long_tolerances
-                } else {
-                    self.tolerances
+                let mut tolerances = match (stretch, order.kind) {
+                    (Some(_), KickKind::Long) => self.long_tolerances,
+                    (Some(_), KickKind::Pass { .. }) => self.pass_tolerances,
+                    (None, _) => self.tolerances,
                 };
                 let p = self.skill.parameters();
                 // the precise place, checked once settled
@@ -353,7 +358,12 @@ impl KickBehaviour {
                             if let (Some(stretch), Some((motion, robot_type))) =
                                 (stretch, self.long.as_ref())
                             {
-                                self.keyframe = Some(motion.player(*robot_type, side, stretch));
+                                self.keyframe = Some(match order.kind {
+                                    KickKind::Long => motion.long_player(*robot_type, side),
+                                    KickKind::Pass { .. } => {
+                                        motion.player(*robot_type, side, stretch)
+                                    }
+                                });
                                 self.state = State::Kicking;
                                 if let Some((targets, speeds)) = self.keyframe_step(world) {
                                     return (targets, Some(speeds));
@@ -382,15 +392,38 @@ impl KickBehaviour {
 /// tighter, the last corrections pushed the ball (docs/BENCHMARKS.md,
 /// issue 7).
 fn long_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
+    keyframe_tolerances(
+        p,
+        [
+            p.long_dist_to_ball,
+            p.long_rel_desired_pos_y,
+            p.long_kick_angle_deg,
+        ],
+        deltas,
+    )
+}
+
+/// The keyframe passes' box: the long kick's, or at `keyframe_pass_place`.
+fn pass_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
+    match p.keyframe_pass_place[..] {
+        [d, y, a] => keyframe_tolerances(p, [d, y, a], deltas),
+        _ => long_tolerances(p, deltas),
+    }
+}
+
+/// A keyframe kick's box with its ball place `[distance to ball m, lateral
+/// place m, kick angle deg]`.
+fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) -> Tolerances {
+    let [dist, y, angle_deg] = place;
     let base = Tolerances::from_parameters(p);
     Tolerances {
-        dist_to_ball: p.long_dist_to_ball,
-        rel_desired_pos_y: p.long_rel_desired_pos_y,
-        min_x: base.min_x - p.dist_to_ball + p.long_dist_to_ball,
-        max_x: base.max_x - p.dist_to_ball + p.long_dist_to_ball,
+        dist_to_ball: dist,
+        rel_desired_pos_y: y,
+        min_x: base.min_x - p.dist_to_ball + dist,
+        max_x: base.max_x - p.dist_to_ball + dist,
         min_y: -p.long_max_y_error,
         max_y: p.long_max_y_error,
-        kick_angle: p.long_kick_angle_deg.to_radians(),
+        kick_angle: angle_deg.to_radians(),
         place_dx: p.place_dx,
         place_dy: p.place_dy,
         ..base
@@ -400,7 +433,7 @@ fn long_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
 
 #[cfg(test)]
 mod tests {
-    use super::{long_tolerances, KickKind, KickOrder};
+    use super::{long_tolerances, pass_tolerances, KickKind, KickOrder};
     use crate::protocol::RobotType;
     use crate::skills::kick::parameters::KickParameterSet;
 
@@ -422,6 +455,21 @@ mod tests {
         let mut d = [0.0; 8];
         d[4] = 0.01;
         assert!((long_tolerances(&p, d).max_y - 0.022).abs() < 1e-12);
+        // passes share the long kick's box unless a pass place is given
+        p.keyframe_pass_place.clear();
+        assert_eq!(pass_tolerances(&p, d), long_tolerances(&p, d));
+        p.long_kick_angle_deg = 7.0;
+        p.keyframe_pass_place = vec![0.09, -0.02, 12.0];
+        let (pass, long) = (pass_tolerances(&p, d), long_tolerances(&p, d));
+        assert_eq!((pass.dist_to_ball, pass.rel_desired_pos_y), (0.09, -0.02));
+        assert!((pass.kick_angle - 12f64.to_radians()).abs() < 1e-12);
+        assert!((long.kick_angle - 7f64.to_radians()).abs() < 1e-12);
+        assert!(
+            (pass.min_x - (long.min_x - 0.02)).abs() < 1e-12,
+            "{}",
+            pass.min_x
+        );
+        assert_eq!((pass.min_y, pass.max_y), (long.min_y, long.max_y));
     }
 
     #[test]

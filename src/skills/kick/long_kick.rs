@@ -37,32 +37,74 @@ pub const STRIKE_FRAME: &str = "strike";
 /// The built-in copy of `motions/kick_long.toml`.
 pub const DEFAULT_KICK_LONG_TOML: &str = include_str!("../../../motions/kick_long.toml");
 
-/// The long kick's motion.
+/// The file name of a type's own long-kick motion under `motions/`
+/// (`kick_long.type0.toml`, ...): when it exists, that type's long kick
+/// plays it in place of [`FILE`], and its keyframe passes keep playing
+/// [`FILE`] (with `keyframe_pass_place` in params/kick.toml for their ball
+/// place). Why: one motion file holds one frame list, with per-type
+/// overrides of those frames only; a kick of another structure (session
+/// 7's step-in, which begins with two step frames) cannot be an override,
+/// and a pass that stretches its strike mis-hits (docs/BENCHMARKS.md,
+/// issue 7, session 7).
+pub fn type_file(robot_type: RobotType) -> String {
+    format!("kick_long.type{}.toml", robot_type.id())
+}
+
+/// The long kick's motion: the shared file, and the types' own ones.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LongKickMotion {
     motion: Motion,
+    /// By type id: the type's own long-kick motion ([`type_file`]).
+    own: [Option<Motion>; 5],
 }
 
 impl LongKickMotion {
-    /// Reads `dir/kick_long.toml` (`dir`: the data folder's `motions/`);
-    /// every problem as `file:line: message`.
+    /// Reads `dir/kick_long.toml` and every `dir/kick_long.typeN.toml` there
+    /// is (`dir`: the data folder's `motions/`); every problem as
+    /// `file:line: message`.
     pub fn load(dir: &Path) -> Result<LongKickMotion, Vec<String>> {
-        Motion::load(&dir.join(FILE)).map(|motion| LongKickMotion { motion })
+        let mut errors = Vec::new();
+        let motion = Motion::load(&dir.join(FILE))
+            .map_err(|e| errors.extend(e))
+            .ok();
+        let mut own: [Option<Motion>; 5] = Default::default();
+        for t in RobotType::ALL {
+            let path = dir.join(type_file(t));
+            if path.exists() {
+                own[usize::from(t.id())] = Motion::load(&path).map_err(|e| errors.extend(e)).ok();
+            }
+        }
+        match motion {
+            Some(motion) if errors.is_empty() => Ok(LongKickMotion { motion, own }),
+            _ => Err(errors),
+        }
     }
 
+    /// The crate's copy of `motions/kick_long.toml`, without per-type files
+    /// (a fielded player reads its data folder, [`LongKickMotion::load`]).
     pub fn builtin() -> LongKickMotion {
         // covered by a test; an unreadable built-in copy is a build error
         let motion = Motion::parse(Path::new("motions/kick_long.toml"), DEFAULT_KICK_LONG_TOML)
             .unwrap_or_else(|e| panic!("built-in motions/kick_long.toml: {e:?}"));
-        LongKickMotion { motion }
+        LongKickMotion {
+            motion,
+            own: Default::default(),
+        }
     }
 
+    /// The shared motion (`kick_long.toml`).
     pub fn motion(&self) -> &Motion {
         &self.motion
     }
 
-    /// A player for one kick with the foot of `side`; `strike_scale`
-    /// stretches the strike (1 = the file's full power, more = softer).
+    /// The type's own long-kick motion, if its data folder has one.
+    pub fn own_motion(&self, robot_type: RobotType) -> Option<&Motion> {
+        self.own[usize::from(robot_type.id())].as_ref()
+    }
+
+    /// A player for one keyframe pass with the foot of `side`: the shared
+    /// motion with its strike stretched by `strike_scale` (1 = the file's
+    /// full power, more = softer).
     pub fn player(&self, robot_type: RobotType, side: Side, strike_scale: f64) -> KeyframePlayer {
         let motion = if (strike_scale - 1.0).abs() > 1e-9 {
             self.motion.with_frames_scaled(STRIKE_FRAME, strike_scale)
@@ -70,6 +112,15 @@ impl LongKickMotion {
             self.motion.clone()
         };
         KeyframePlayer::start(&motion, robot_type, side == Side::Right)
+    }
+
+    /// A player for one long kick with the foot of `side`: the type's own
+    /// motion if it has one, else the shared one at full power.
+    pub fn long_player(&self, robot_type: RobotType, side: Side) -> KeyframePlayer {
+        match self.own_motion(robot_type) {
+            Some(m) => KeyframePlayer::start(m, robot_type, side == Side::Right),
+            None => self.player(robot_type, side, 1.0),
+        }
     }
 }
 
@@ -116,6 +167,50 @@ mod tests {
         let (n_soft, _) = play(&mut m.player(t, Side::Left, 3.0));
         assert!(n_soft > n_left, "{n_soft} vs {n_left}");
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("motions");
-        assert_eq!(LongKickMotion::load(&dir).unwrap(), m);
+        assert_eq!(LongKickMotion::load(&dir).unwrap().motion(), m.motion());
+    }
+
+    /// A type's own file plays that type's long kick; the other types and
+    /// every pass play the shared file; a bad type file stops the load with
+    /// its own name.
+    #[test]
+    fn a_types_own_file_replaces_its_long_kick_only() {
+        let dir = std::env::temp_dir().join(format!("nao3d-long-kick-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(FILE), DEFAULT_KICK_LONG_TOML).unwrap();
+        let own = "name = \"own\"\n[[frame]]\nduration = 0.5\nsaturate = true\n\
+                   joints = { left_hip_pitch = -20.0 }\n\n[[frame]]\nduration = 3.0\n\
+                   joints = { left_hip_pitch = -20.0 }\n";
+        std::fs::write(dir.join(type_file(RobotType::ALL[2])), own).unwrap();
+        let m = LongKickMotion::load(&dir).unwrap();
+        assert_eq!(m.motion(), LongKickMotion::builtin().motion());
+        assert!(m.own_motion(RobotType::ALL[0]).is_none());
+        let own_type = RobotType::ALL[2];
+        assert_eq!(m.own_motion(own_type).map(|o| o.name.as_str()), Some("own"));
+        // the own motion: 3.5 s, its hip pitch never forward; the shared
+        // one's long kick and every pass swing the kicking thigh forward
+        let (n_own, own_peak) = play(&mut m.long_player(own_type, Side::Left));
+        assert!((170..=180).contains(&n_own), "{n_own}");
+        assert!(own_peak[JointId::LeftHipPitch].unwrap_or(0.0) <= 0.0);
+        for p in [
+            m.long_player(RobotType::ALL[0], Side::Left),
+            m.player(own_type, Side::Left, 1.0),
+            m.player(own_type, Side::Left, 2.0),
+        ] {
+            let mut p = p;
+            let (_, peak) = play(&mut p);
+            assert!(peak[JointId::LeftHipPitch].unwrap_or(0.0) > 0.5);
+        }
+        std::fs::write(
+            dir.join(type_file(RobotType::ALL[4])),
+            "name = \"x\"\n[[frame]]\n",
+        )
+        .unwrap();
+        let e = LongKickMotion::load(&dir).unwrap_err();
+        assert!(
+            e.iter().any(|l| l.contains("kick_long.type4.toml")),
+            "{e:?}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

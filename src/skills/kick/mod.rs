@@ -4,7 +4,8 @@
 //! side balances ([`skill`]); passes scale the swing by a distance mapping
 //! fitted on the live server ([`parameters`], `params/kick.toml`); the long
 //! kick is a keyframe motion that swings the whole leg at full speed
-//! ([`long_kick`], `motions/kick_long.toml`); the approach walks into the §4.4 tolerances
+//! ([`long_kick`], `motions/kick_long.toml`, or a type's own
+//! `kick_long.typeN.toml`); the approach walks into the §4.4 tolerances
 //! ([`approach`]); [`behaviour`] runs approach and kick for one order;
 //! [`choice`] tells strategy what to expect of each kick.
 

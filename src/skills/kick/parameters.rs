@@ -73,6 +73,15 @@ pub struct KickParameters {
     /// Non-empty: every pass is a keyframe kick; empty: passes are IK
     /// kicks by `pass_table`.
     pub keyframe_pass_table: Vec<[f64; 2]>,
+    /// The keyframe passes' ball place when it is not the long kick's:
+    /// `[distance to ball m, lateral place m, kick angle deg]` in the
+    /// order of `long_dist_to_ball`, `long_rel_desired_pos_y`,
+    /// `long_kick_angle_deg`. For a type whose long kick has its own motion
+    /// file (`motions/kick_long.typeN.toml`): its passes play the shared
+    /// motion, from that motion's place. Empty (or absent): the long
+    /// kick's place.
+    #[serde(default)]
+    pub keyframe_pass_place: Vec<f64>,
     pub long_distance: f64,
     pub long_spread: f64,
     pub pass_spread: f64,
@@ -295,6 +304,20 @@ impl KickParameters {
         {
             return Err("keyframe_pass_table: finite distances, stretches in [1, 40]".to_owned());
         }
+        let place_ok = match self.keyframe_pass_place[..] {
+            [] => true,
+            [d, y, a] => {
+                d.is_finite() && (0.0..=0.5).contains(&d) && y.is_finite() && a.is_finite()
+            }
+            _ => false,
+        };
+        if !place_ok {
+            return Err(
+                "keyframe_pass_place: [] or [distance to ball in [0, 0.5] m, lateral place m, \
+                 kick angle deg], finite"
+                    .to_owned(),
+            );
+        }
         let rest = [
             self.long_dist_to_ball,
             self.long_rel_desired_pos_y,
@@ -402,6 +425,27 @@ mod tests {
     /// The built-in file with `line` in its `[type.0]` block.
     fn with_type0(line: &str) -> String {
         crate::data_file::with_type_line(DEFAULT_KICK_TOML, 0, line)
+    }
+
+    /// A type's keyframe pass place is optional, read as a triple and
+    /// checked; the other types keep none.
+    #[test]
+    fn keyframe_pass_place_is_optional_and_checked() {
+        let text = with_type0("keyframe_pass_place = [0.11, -0.02, 8.0]");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        assert_eq!(
+            set.for_type(RobotType::ALL[0]).keyframe_pass_place,
+            [0.11, -0.02, 8.0]
+        );
+        assert!(set
+            .for_type(RobotType::ALL[1])
+            .keyframe_pass_place
+            .is_empty());
+        for bad in ["[0.9, 0.0, 8.0]", "[0.1, nan, 8.0]", "[0.1, 0.0]"] {
+            let text = with_type0(&format!("keyframe_pass_place = {bad}"));
+            let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+            assert!(e.to_string().contains("keyframe_pass_place"), "{bad}: {e}");
+        }
     }
 
     #[test]
