@@ -15,6 +15,15 @@ def random_genome(r, lo, hi):
     return [r.uniform(a, b) for a, b in zip(lo, hi)]
 
 
+def keeps_ball_genes(test, convert, base_x0, names, x0, ball):
+    """`convert` (a genome of one kind to the next) appends the new kind's
+    start genes to the motion genes and keeps the ball genes last."""
+    out = convert(list(base_x0) + ball)
+    test.assertEqual(len(out), len(names) + len(ball))
+    test.assertEqual(out[-len(ball):], ball)
+    test.assertEqual(out[len(base_x0):len(names)], x0[len(base_x0):])
+
+
 class CatchKind(unittest.TestCase):
     def test_catch_is_the_thrust_motion_with_a_catch_frame_after_the_strike(self):
         r = random.Random(7)
@@ -31,12 +40,8 @@ class CatchKind(unittest.TestCase):
             self.assertEqual(catch[:n], thrust)
 
     def test_catch_of_thrust_keeps_the_ball_genes_after_the_motion(self):
-        thrust = list(gen.X0_THRUST) + [0.1, -0.02, 8.0]
-        catch = gen.catch_of_thrust(thrust)
-        self.assertEqual(len(catch), len(gen.NAMES_CATCH) + 3)
-        self.assertEqual(catch[-3:], [0.1, -0.02, 8.0])
-        self.assertEqual(catch[len(gen.NAMES_THRUST):len(gen.NAMES_CATCH)],
-                         gen.X0_CATCH[len(gen.NAMES_THRUST):])
+        keeps_ball_genes(self, gen.catch_of_thrust, gen.X0_THRUST, gen.NAMES_CATCH,
+                         gen.X0_CATCH, [0.1, -0.02, 8.0])
 
     def test_catch_frame_keeps_the_kicking_foot_level_and_the_support_lean(self):
         r = random.Random(3)
@@ -140,12 +145,8 @@ class StepinKind(unittest.TestCase):
                 self.assertEqual(plant[3][j], shift[3][j])
 
     def test_stepin_of_catch_keeps_the_ball_genes_after_the_motion(self):
-        catch = list(gen.X0_CATCH) + [0.3, -0.02, 8.0]
-        stepin = gen.stepin_of_catch(catch)
-        self.assertEqual(len(stepin), len(gen.NAMES_STEPIN) + 3)
-        self.assertEqual(stepin[-3:], [0.3, -0.02, 8.0])
-        self.assertEqual(stepin[len(gen.NAMES_CATCH):len(gen.NAMES_STEPIN)],
-                         gen.X0_STEPIN[len(gen.NAMES_CATCH):])
+        keeps_ball_genes(self, gen.stepin_of_catch, gen.X0_CATCH, gen.NAMES_STEPIN,
+                         gen.X0_STEPIN, [0.3, -0.02, 8.0])
 
     def test_step_frames_keep_the_soles_level_and_lift_the_support_foot(self):
         r = random.Random(13)
