@@ -55,7 +55,7 @@ pub fn type_file(robot_type: RobotType) -> String {
 pub struct LongKickMotion {
     motion: Motion,
     /// By type id: the type's own long-kick motion ([`type_file`]).
-    own: [Option<Motion>; 5],
+    own: [Option<Motion>; RobotType::ALL.len()],
 }
 
 impl LongKickMotion {
@@ -67,7 +67,7 @@ impl LongKickMotion {
         let motion = Motion::load(&dir.join(FILE))
             .map_err(|e| errors.extend(e))
             .ok();
-        let mut own: [Option<Motion>; 5] = Default::default();
+        let mut own: [Option<Motion>; RobotType::ALL.len()] = Default::default();
         for t in RobotType::ALL {
             let path = dir.join(type_file(t));
             if path.exists() {
