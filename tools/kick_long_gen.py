@@ -195,13 +195,16 @@ def frames_of_thrust(x):
     """The thrust kick's frames: the whip kick's, with the kicking hip (and,
     against it, ankle) roll st_kroll in the strike."""
     p = dict(zip(NAMES_THRUST, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_THRUST, HI_THRUST)]))
+    return framed(p, thrust_windup_and_strike)
 
-    def middle(p, r):
-        frames = windup_and_strike(p, r)
-        name, d, sat, j = frames[-1]
-        j = dict(j, left_hip_roll=p["st_kroll"], left_ankle_roll=-p["st_kroll"])
-        return frames[:-1] + [(name, d, sat, j)]
-    return framed(p, middle)
+
+def thrust_windup_and_strike(p, r):
+    """The whip kick's windup and strike with the kicking hip (and, against
+    it, ankle) roll st_kroll in the strike: the thrust and lunge kinds'."""
+    frames = windup_and_strike(p, r)
+    name, d, sat, j = frames[-1]
+    j = dict(j, left_hip_roll=p["st_kroll"], left_ankle_roll=-p["st_kroll"])
+    return frames[:-1] + [(name, d, sat, j)]
 
 
 # The lunge kick (session 7, issue 7 lead A, "whole-body strike"): the
@@ -259,9 +262,7 @@ def frames_of_lunge(x):
     p = dict(zip(NAMES_LUNGE, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_LUNGE, HI_LUNGE)]))
 
     def middle(p, r):
-        frames = windup_and_strike(p, r)
-        name, d, sat, j = frames[-1]
-        frames[-1] = (name, d, sat, dict(j, left_hip_roll=p["st_kroll"], left_ankle_roll=-p["st_kroll"]))
+        frames = thrust_windup_and_strike(p, r)
         ca_sa = clamp(p["ca_lean"] - p["ca_sup_hip"] - p["ca_sup_knee"], -45, 70)
         frames.append(("catch", p["ca_dur"], True, dict(
             right_hip_pitch=p["ca_sup_hip"], right_knee_pitch=p["ca_sup_knee"], right_ankle_pitch=ca_sa,
