@@ -27,7 +27,6 @@ genome so far) and --out/mean.json (the search distribution's mean, which
 a noisy score makes the better pick to re-measure). Dev tool: it only runs nao3d commands.
 """
 import argparse, json, os, re, statistics, subprocess, sys
-import cma
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import kick_long_gen as gen
@@ -62,6 +61,17 @@ def with_type_values(text, robot_type, values):
     return text[:m.end()] + "\n" + "\n".join(lines) + block + text[end:]
 
 
+def type_block_names(text, robot_type):
+    """The field names `text` (a params file) sets in its [type.N] block."""
+    m = re.search(rf"(?m)^\[type\.{robot_type}\]\s*$", text)
+    if not m:
+        return set()
+    end = re.compile(r"(?m)^\[").search(text, m.end())
+    block = text[m.end():end.start() if end else len(text)]
+    return {l.split("=")[0].strip() for l in block.splitlines()
+            if "=" in l and not l.lstrip().startswith("#")}
+
+
 def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="chamber"):
     """A data folder for genome x; with `base` (the type-0 genome), x is
     robot_type's override: frame overrides and a [type.N] ball place."""
@@ -88,6 +98,11 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
     if base is None:
         for name, v in zip(BALL, ball):
             text = re.sub(rf"(?m)^{name} = .*$", f"{name} = {v:.4f}", text, count=1)
+        # a [type.N] block that sets a ball gene of its own would override
+        # the default just written: the searched value goes there too
+        own = {n: v for n, v in zip(BALL, ball) if n in type_block_names(text, robot_type)}
+        if own:
+            text = with_type_values(text, robot_type, own)
     else:
         text = with_type_values(text, robot_type, dict(zip(BALL, ball)))
     with open(f"{folder}/params/kick.toml", "w") as fh:
@@ -123,6 +138,8 @@ def run(nao3d, args, folder, x, base):
 
 
 def main():
+    import cma  # pip's cma: only the search needs it, the tests do not
+
     a = argparse.ArgumentParser()
     a.add_argument("--type", type=int, default=0)
     a.add_argument("--kick", default="long")

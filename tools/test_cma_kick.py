@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Tests of tools/cma_kick.py's data folders (session 8):
+python3 -m unittest discover -s tools -p 'test_*.py'"""
+import json
+import os
+import tempfile
+import tomllib
+import unittest
+
+import cma_kick
+import kick_long_gen as gen
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def searched_params(robot_type, ball):
+    """params/kick.toml of a whole-genome search's data folder for
+    `robot_type`, the type-0 step-in's motion genes and `ball`."""
+    n = len(gen.KINDS["stepin"][0])
+    with open(f"{ROOT}/tools/kick_long_stepin_type0.json") as fh:
+        x = json.load(fh)[:n] + ball
+    with tempfile.TemporaryDirectory() as folder:
+        cma_kick.make_data(ROOT, folder, x, None, robot_type, None, "stepin")
+        with open(f"{folder}/params/kick.toml", "rb") as fh:
+            return tomllib.load(fh)
+
+
+class BallGenes(unittest.TestCase):
+    BALL = [0.17, -0.01, 5.5]
+
+    def test_a_type_block_that_sets_the_ball_place_gets_the_searched_values(self):
+        # type 3's [type.3] sets all three ball fields, type 0's too
+        for t in (0, 3):
+            p = searched_params(t, self.BALL)
+            block = p["type"][str(t)]
+            for name, v in zip(cma_kick.BALL, self.BALL):
+                self.assertAlmostEqual(block[name], v, places=4, msg=f"type {t} {name}")
+
+    def test_a_type_block_keeps_only_the_fields_it_had(self):
+        # type 1 sets only its kick angle: the place stays the default's
+        p = searched_params(1, self.BALL)
+        block = p["type"]["1"]
+        self.assertAlmostEqual(block["long_kick_angle_deg"], self.BALL[2], places=4)
+        self.assertNotIn("long_dist_to_ball", block)
+        self.assertAlmostEqual(p["default"]["long_dist_to_ball"], self.BALL[0], places=4)
+
+    def test_type_block_names_skips_comments_and_other_blocks(self):
+        text = "[default]\na = 1\n[type.2]\n# b = 2\nc = 3\n[type.3]\nd = 4\n"
+        self.assertEqual(cma_kick.type_block_names(text, 2), {"c"})
+        self.assertEqual(cma_kick.type_block_names(text, 4), set())
+
+
+if __name__ == "__main__":
+    unittest.main()
