@@ -24,6 +24,39 @@ def keeps_ball_genes(test, convert, base_x0, names, x0, ball):
     test.assertEqual(out[len(base_x0):len(names)], x0[len(base_x0):])
 
 
+class LungeOfChamber(unittest.TestCase):
+    def test_the_lunge_genome_of_a_chamber_genome_plays_the_thrust_motion_with_a_hold(self):
+        # a type that keeps the chamber kick is written as an override of a
+        # lunge file: same frames, plus a catch frame that holds the strike's
+        # targets, its time taken off the follow (a hold too)
+        r = random.Random(11)
+        names, _, lo, hi, _, _ = gen.KINDS["chamber"]
+        tested = 0
+        while tested < 300:
+            x = random_genome(r, lo, hi)
+            t = gen.thrust_of_chamber(x)
+            # the lunge kind's bounds are wider than the thrust kind's (its
+            # lean and support hip): genomes the thrust kind would clamp differ
+            if any(not a <= v <= b for v, a, b in zip(t, gen.LO_THRUST, gen.HI_THRUST)):
+                continue
+            tested += 1
+            thrust = gen.frames_of_thrust(t)
+            lunge = gen.frames_of_lunge(gen.lunge_of_chamber(x))
+            lunge_names = [f[0] for f in lunge]
+            i = lunge_names.index("catch")
+            self.assertEqual(lunge_names[i - 1], "strike")
+            strike, catch, follow = lunge[i - 1], lunge[i], lunge[i + 1]
+            for joint, v in catch[3].items():
+                self.assertAlmostEqual(v, strike[3][joint], places=9, msg=joint)
+            self.assertEqual(follow[0], "follow")
+            self.assertEqual(follow[3], {})
+            t_follow = thrust[i][1]
+            if t_follow - catch[1] >= gen.LO_THRUST[gen.NAMES_THRUST.index("follow_dur")]:
+                self.assertAlmostEqual(catch[1] + follow[1], t_follow, places=9)
+            self.assertEqual(lunge[:i], thrust[:i])
+            self.assertEqual(lunge[i + 2:], thrust[i + 1:])
+
+
 class CatchKind(unittest.TestCase):
     def test_catch_is_the_thrust_motion_with_a_catch_frame_after_the_strike(self):
         r = random.Random(7)
