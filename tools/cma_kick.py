@@ -39,10 +39,13 @@ BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.09, -0.08, -15.0], [0.2, 0.08,
 
 def ball_bounds(kind):
     """The ball genes' lower and upper bounds for a motion kind: the step-in
-    stands farther back (kick_long_gen.STEPIN_BALL_HI)."""
+    stands farther back (kick_long_gen.STEPIN_BALL_HI), the run-up and the
+    walk-in (which walks its run-up first) farther still (RUNUP_BALL_HI)."""
     hi = list(BALL_HI)
     if kind == "stepin":
         hi[0] = gen.STEPIN_BALL_HI
+    if kind in ("runup", "walkin"):
+        hi[0] = gen.RUNUP_BALL_HI
     return list(BALL_LO), hi
 
 
@@ -129,9 +132,35 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     return f, mean, falls, max(height, default=0.0)
 
 
+def parse_param_genes(text):
+    """--param-genes "name:lo:hi:start,...": (name, lo, hi, start) each, for
+    params/kick.toml fields searched with the motion (the run-up's)."""
+    out = []
+    for item in filter(None, (text or "").split(",")):
+        name, lo, hi, start = item.split(":")
+        out.append((name, float(lo), float(hi), float(start)))
+    return out
+
+
+def write_param_genes(folder, robot_type, specs, values):
+    """The searched params/kick.toml fields `specs` (parse_param_genes) at
+    `values` (clipped to their bounds) into the [type.N] block of
+    folder's params/kick.toml."""
+    if not specs:
+        return
+    path = f"{folder}/params/kick.toml"
+    text = open(path).read()
+    vals = {name: min(max(v, lo), hi) for (name, lo, hi, _), v in zip(specs, values)}
+    with open(path, "w") as fh:
+        fh.write(with_type_values(text, robot_type, vals))
+
+
 def run(nao3d, args, folder, x, base):
     """`nao3d bench kick --json` on a data folder for genome x: its stdout."""
     make_data(args.root, folder, x, base, args.type, args.kick_toml, args.kind)
+    specs = getattr(args, "param_specs", [])
+    n = len(gen.KINDS[args.kind][0]) + len(BALL)
+    write_param_genes(folder, args.type, specs, x[n:n + len(specs)])
     cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
            "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
@@ -174,16 +203,23 @@ def main():
     a.add_argument("--reeval", action="store_true",
                    help="re-measure the incumbent every generation; its score is the mean of "
                         "all its measures (a lucky first measure does not stay best)")
+    a.add_argument("--params-file", help="the run's params/kick.toml (default: the worktree's)")
+    a.add_argument("--param-genes", help="name:lo:hi:start,... : params/kick.toml fields searched "
+                   "with the motion, after the ball genes, written into [type.N]")
     args = a.parse_args()
     nao3d = args.nao3d or f"{args.root}/target/release/nao3d"
     # the run's params/kick.toml, read once: edits to the worktree's file
     # during a run must not change (or break) its evaluations
-    args.kick_toml = open(f"{args.root}/params/kick.toml").read()
+    args.kick_toml = open(args.params_file or f"{args.root}/params/kick.toml").read()
+    args.param_specs = parse_param_genes(args.param_genes)
     os.makedirs(args.out, exist_ok=True)
     knames, kx0, klo, khi = gen.KINDS[args.kind][:4]
     blo, bhi = ball_bounds(args.kind)
-    lo, hi = klo + blo, khi + bhi
+    specs = args.param_specs
+    lo = klo + blo + [s[1] for s in specs]
+    hi = khi + bhi + [s[2] for s in specs]
     x0 = json.loads(open(args.start).read()) if args.start else kx0 + BALL_X0
+    x0 = list(x0) + [s[3] for s in specs][max(0, len(x0) - len(knames) - len(BALL)):]
     base = json.loads(open(args.base).read()) if args.base else None
 
     def scored(report):
@@ -200,7 +236,7 @@ def main():
         print("score %.3f mean %.3f falls %d max_z %.3f" % scored(report))
         return
     # search in [0, 1] per free coordinate
-    names = knames + BALL
+    names = knames + BALL + [s[0] for s in specs]
     free = [names.index(n) for n in args.free.split(",")] if args.free else list(range(len(names)))
     to_u = lambda x: [(x[i] - lo[i]) / (hi[i] - lo[i]) for i in free]
 

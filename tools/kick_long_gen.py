@@ -425,13 +425,7 @@ def leg_angles(x, h, lean):
 def step_frames(p):
     """The step-in's lift and plant frames of the clipped step-in genome p
     (see NAMES_STEPIN)."""
-    def legs(left, right, lean):
-        j = {}
-        for side, (x, h) in (("left", left), ("right", right)):
-            a = leg_angles(x, h, lean)
-            j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
-                      side + "_ankle_pitch": a[2]})
-        return j
+    legs = legs_at
     lr = p["l_roll"]
     lift = dict(left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr,
                 right_ankle_roll=lr - 7.0, hip_yaw_pitch=0)
@@ -458,6 +452,96 @@ def stepin_of_catch(x):
     step genes at their start."""
     n = len(NAMES_CATCH)
     return list(x[:n]) + X0_STEPIN[n:] + list(x[n:])
+
+
+# The run-up kick (session 8, lead R): the step-in begun with one more
+# step, so that the body arrives at the ball moving. Session 7 measured the
+# step-in's torso at about 0 m/s at the contact (the support foot steps,
+# the body stays); the body's forward speed adds to the kicking foot's one
+# for one, and a human shot takes its power from the run-up. So the robot
+# stands farther back (the ball genes' distance, up to RUNUP_BALL_HI) and
+# makes a step with the KICKING (left) foot first, then the step-in's lift
+# (onto that foot, the support foot swinging forward) and plant:
+#   step   the weight onto the right foot by the shift's rolls (s_roll),
+#          the left sole s_fx ahead of the hip and s_lift up, the right
+#          sole s_bx ahead (- behind: the support leg pushes the hip
+#          forward), both at the depth s_h under the hip, the torso
+#          leaning s_lean forward
+#   land   the left sole down d_fx ahead of the hip, the right d_bx, the
+#          weight part way toward the left foot by the mirrored rolls
+#          (d_roll; the lift then takes it all), the torso leaning d_lean
+# then the step-in's lift, plant, windup, strike, catch, follow, recover and
+# shift_back. The first 52 genes are the step-in genome's.
+NAMES_RUNUP = NAMES_STEPIN + ["s_dur", "s_roll", "s_fx", "s_bx", "s_h", "s_lift", "s_lean",
+                              "d_dur", "d_roll", "d_fx", "d_bx", "d_lean"]
+# a start: a 3 cm step of the left foot with the support leg 2 cm behind
+# the hip, landed 1 cm ahead with the weight half way over
+X0_RUNUP = X0_STEPIN + [0.25, 8.0, 0.03, -0.02, 0.187, 0.015, 8.0,
+                        0.20, 4.0, 0.01, -0.04, 10.0]
+LO_RUNUP = LO_STEPIN + [0.08, 0.0, -0.05, -0.12, 0.12, 0.0, -10.0,
+                        0.05, -6.0, -0.08, -0.14, -10.0]
+HI_RUNUP = HI_STEPIN + [0.6, 22.0, 0.14, 0.06, 0.195, 0.06, 35.0,
+                        0.6, 22.0, 0.12, 0.06, 35.0]
+# the ball place's farthest distance for the run-up: the step of the
+# kicking foot (or the walked run-up) carries the body 0.1-0.4 m farther
+# than the step-in's
+RUNUP_BALL_HI = 0.80
+
+
+def legs_at(left, right, lean):
+    """Hip, knee and ankle pitch of both legs (leg_angles) with the left
+    sole at `left` (x ahead of the hip, h under it, m), the right at
+    `right`, the torso leaning `lean` deg: the joints of a frame."""
+    j = {}
+    for side, (x, h) in (("left", left), ("right", right)):
+        a = leg_angles(x, h, lean)
+        j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
+                  side + "_ankle_pitch": a[2]})
+    return j
+
+
+def runup_frames(p):
+    """The run-up's step and land frames of the clipped run-up genome p
+    (see NAMES_RUNUP)."""
+    r = p["s_roll"]
+    k = r - 7.0
+    step = dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
+                hip_yaw_pitch=0)
+    step.update(legs_at((p["s_fx"], p["s_h"] - p["s_lift"]), (p["s_bx"], p["s_h"]), p["s_lean"]))
+    dr = p["d_roll"]
+    land = dict(left_hip_roll=-dr, right_hip_roll=7.0 - dr, left_ankle_roll=dr,
+                right_ankle_roll=dr - 7.0, hip_yaw_pitch=0)
+    land.update(legs_at((p["d_fx"], p["s_h"]), (p["d_bx"], p["s_h"]), p["d_lean"]))
+    return [("step", p["s_dur"], True, step), ("land", p["d_dur"], True, land)]
+
+
+def frames_of_runup(x):
+    """The run-up kick's frames for genome x (see NAMES_RUNUP): step and
+    land, then the step-in kick's."""
+    p = dict(zip(NAMES_RUNUP, [clamp(v, lo, hi) for v, lo, hi in zip(x, LO_RUNUP, HI_RUNUP)]))
+    return runup_frames(p) + frames_of_stepin(x[:len(NAMES_STEPIN)])
+
+
+def runup_of_stepin(x):
+    """The run-up genome of step-in genome x (its ball genes after): the
+    run-up genes at their start."""
+    n = len(NAMES_STEPIN)
+    return list(x[:n]) + X0_RUNUP[n:] + list(x[n:])
+
+
+# The walk-in kick (session 8, lead R): the catch kick without its shift
+# frame, for a kick that starts from the walk (params/kick.toml
+# run_up_time > 0 with run_up_swing = "kicking", skills::kick::run_up):
+# the walk has just planted the support foot and the body moves on over
+# it, so the motion begins with the kicking leg's windup. Its genome is
+# the catch kind's (the shift genes shift_roll, sup_hip and sup_knee still
+# set the windup's support roll and the recovery).
+def frames_of_walkin(x):
+    """The walk-in kick's frames for genome x (see NAMES_CATCH): the catch
+    kick's without the shift."""
+    frames = frames_of_catch(x)
+    assert frames[0][0] == "shift"
+    return frames[1:]
 
 
 HEADER = """\
@@ -534,6 +618,20 @@ HEADER_STEPIN = HEADER_WHIP.replace(
     "# in front and outward), follow, recover, back to the walk's stand.").replace(
     "(--kind whip)", "(--kind stepin)")
 
+HEADER_RUNUP = HEADER_STEPIN.replace(
+    "# The step-in kick (the catch kick begun with a step): lift",
+    "# The run-up kick (the step-in begun with a step of the kicking foot:\n"
+    "# step, land, so that the body arrives moving): lift").replace(
+    "(--kind stepin)", "(--kind runup)")
+
+HEADER_WALKIN = HEADER_CATCH.replace(
+    "# The catch kick (the thrust kick with a catch frame after the\n",
+    "# The walk-in kick (the catch kick without its shift: it starts from the\n"
+    "# walk's run-up, params/kick.toml run_up_*; the catch kick is the thrust\n"
+    "# kick with a catch frame after the\n").replace(
+    "shift the weight onto the right foot, windup", "windup").replace(
+    "(--kind catch)", "(--kind walkin)")
+
 # kind -> (gene names, start genome, lower and upper bounds, frames, header)
 KINDS = {
     "chamber": (NAMES, X0, LO, HI, frames_of, HEADER),
@@ -542,6 +640,8 @@ KINDS = {
     "lunge": (NAMES_LUNGE, X0_LUNGE, LO_LUNGE, HI_LUNGE, frames_of_lunge, HEADER_LUNGE),
     "catch": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_catch, HEADER_CATCH),
     "stepin": (NAMES_STEPIN, X0_STEPIN, LO_STEPIN, HI_STEPIN, frames_of_stepin, HEADER_STEPIN),
+    "walkin": (NAMES_CATCH, X0_CATCH, LO_CATCH, HI_CATCH, frames_of_walkin, HEADER_WALKIN),
+    "runup": (NAMES_RUNUP, X0_RUNUP, LO_RUNUP, HI_RUNUP, frames_of_runup, HEADER_RUNUP),
 }
 
 

@@ -11,6 +11,7 @@ use nalgebra::{Vector2, Vector3};
 use super::approach::{approach_side, approach_with_side, ApproachStep, Tolerances};
 use super::long_kick::LongKickMotion;
 use super::parameters::KickParameters;
+use super::run_up::{RunUp, RunUpStep};
 use super::skill::{KickKind, KickSkill};
 use crate::protocol::{Joints, RobotType};
 use crate::skills::joint_control::CYCLE;
@@ -70,8 +71,12 @@ impl KickOrder {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum State {
     Approach,
+    /// The long kick's run-up ([`super::run_up`]), from the settled pose.
+    RunUp(RunUp),
     Kicking,
-    Done { since: f64 },
+    Done {
+        since: f64,
+    },
 }
 
 /// Approach + kick state machine.
@@ -249,6 +254,34 @@ impl KickBehaviour {
                 }
                 (stand(walk), None)
             }
+            State::RunUp(mut run) => {
+                if world.fallen {
+                    self.state = State::Done { since: now };
+                    return (stand(walk), None);
+                }
+                let swing = walk.engine().swing_pose().map(|(foot, _)| foot);
+                match run.step(self.skill.parameters(), now, swing) {
+                    RunUpStep::Walk(c) => {
+                        self.state = State::RunUp(run);
+                        let mut t = walk.step(WalkRequest::Walk(c), gyro).targets;
+                        t[crate::protocol::JointId::HeadPitch] = Some(head);
+                        (t, None)
+                    }
+                    RunUpStep::Kick => {
+                        tracing::info!(time = now, side = ?run.side(), "kick start after the run-up");
+                        let Some((motion, robot_type)) = self.long.as_ref() else {
+                            self.state = State::Done { since: now };
+                            return (stand(walk), None);
+                        };
+                        self.keyframe = Some(motion.long_player(*robot_type, run.side()));
+                        self.state = State::Kicking;
+                        match self.keyframe_step(world) {
+                            Some((targets, speeds)) => (targets, Some(speeds)),
+                            None => (stand(walk), None),
+                        }
+                    }
+                }
+            }
             State::Done { since } => {
                 if now - since > self.skill.parameters().rearm_after && !world.fallen {
                     self.state = State::Approach;
@@ -358,6 +391,11 @@ impl KickBehaviour {
                             if let (Some(stretch), Some((motion, robot_type))) =
                                 (stretch, self.long.as_ref())
                             {
+                                if order.kind == KickKind::Long && p.run_up_time > 0.0 {
+                                    tracing::info!(time = now, "kick run-up");
+                                    self.state = State::RunUp(RunUp::new(now, side));
+                                    return self.step(order, world, walk, gyro);
+                                }
                                 self.keyframe = Some(match order.kind {
                                     KickKind::Long => motion.long_player(*robot_type, side),
                                     KickKind::Pass { .. } => {

@@ -6,7 +6,8 @@
 //! kick is a keyframe motion that swings the whole leg at full speed
 //! ([`long_kick`], `motions/kick_long.toml`, or a type's own
 //! `kick_long.typeN.toml`); the approach walks into the §4.4 tolerances
-//! ([`approach`]); [`behaviour`] runs approach and kick for one order;
+//! ([`approach`]); [`behaviour`] runs approach and kick for one order
+//! (the long kick optionally after a walked run-up, [`run_up`]);
 //! [`choice`] tells strategy what to expect of each kick.
 
 pub mod approach;
@@ -15,6 +16,7 @@ pub mod choice;
 pub mod long_kick;
 pub mod parameters;
 pub mod path;
+pub mod run_up;
 pub mod skill;
 
 pub use behaviour::{KickBehaviour, KickOrder};

@@ -134,6 +134,27 @@ pub struct KickParameters {
     pub rearm_after: f64,
     /// A ball seen longer ago than this is not used for the approach, s.
     pub ball_max_age: f64,
+    /// The long kick's run-up ([`super::run_up`]): once settled in the kick
+    /// pose the robot walks straight on this long before the keyframe kick
+    /// starts, s; 0 = no run-up (the kick starts from the stand).
+    pub run_up_time: f64,
+    /// The run-up's forward walk command, m/s.
+    pub run_up_speed: f64,
+    /// Whose swing start (after `run_up_time`) starts the kick.
+    pub run_up_swing: RunUpSwing,
+}
+
+/// The foot whose swing start, after the run-up's time, starts the kick
+/// ([`super::run_up`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunUpSwing {
+    /// The support foot: the kicking foot is planted (a motion that begins
+    /// with a step of the support foot, the step-in's).
+    Support,
+    /// The kicking foot: the walk has just planted the support foot (a
+    /// motion that begins with the kicking leg's windup).
+    Kicking,
 }
 
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
@@ -361,6 +382,8 @@ impl KickParameters {
             ("settle_time", self.settle_time, 3.0),
             ("rearm_after", self.rearm_after, 30.0),
             ("ball_max_age", self.ball_max_age, 5.0),
+            ("run_up_time", self.run_up_time, 3.0),
+            ("run_up_speed", self.run_up_speed, 1.0),
         ] {
             if !(v.is_finite() && (0.0..=hi).contains(&v)) {
                 return Err(format!("{name}: must be in [0, {hi}]"));
@@ -473,12 +496,29 @@ mod tests {
             "settle_time = -0.1",
             "rearm_after = 1e9",
             "ball_max_age = nan",
+            "run_up_time = -0.5",
+            "run_up_speed = 2.0",
         ] {
             let text = with_type0(bad);
             let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
             let field = bad.split(' ').next().unwrap_or("");
             assert!(e.to_string().contains(field), "{bad}: {e}");
         }
+        // the run-up's trigger foot is one of two words, its line named
+        let text = with_type0("run_up_swing = \"left\"");
+        let e = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap_err();
+        assert!(e.to_string().starts_with("k.toml:"), "{e}");
+        assert!(e.to_string().contains("unknown variant `left`"), "{e}");
+        let text = with_type0("run_up_swing = \"kicking\"");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        assert_eq!(
+            set.for_type(RobotType::ALL[0]).run_up_swing,
+            RunUpSwing::Kicking
+        );
+        assert_eq!(
+            set.for_type(RobotType::ALL[1]).run_up_swing,
+            RunUpSwing::Support
+        );
     }
 
     #[test]
