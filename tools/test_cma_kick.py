@@ -13,14 +13,15 @@ import kick_long_gen as gen
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def searched_params(robot_type, ball):
+def searched_params(robot_type, ball, kick_toml=None):
     """params/kick.toml of a whole-genome search's data folder for
-    `robot_type`, the type-0 step-in's motion genes and `ball`."""
+    `robot_type`, the type-0 step-in's motion genes and `ball` (from
+    `kick_toml`, the text of a params file; None: the worktree's)."""
     n = len(gen.KINDS["stepin"][0])
     with open(f"{ROOT}/tools/kick_long_stepin_type0.json") as fh:
         x = json.load(fh)[:n] + ball
     with tempfile.TemporaryDirectory() as folder:
-        cma_kick.make_data(ROOT, folder, x, None, robot_type, None, "stepin")
+        cma_kick.make_data(ROOT, folder, x, None, robot_type, kick_toml, "stepin")
         with open(f"{folder}/params/kick.toml", "rb") as fh:
             return tomllib.load(fh)
 
@@ -37,9 +38,14 @@ class BallGenes(unittest.TestCase):
                 self.assertAlmostEqual(block[name], v, places=4, msg=f"type {t} {name}")
 
     def test_a_type_block_keeps_only_the_fields_it_had(self):
-        # type 1 sets only its kick angle: the place stays the default's
-        p = searched_params(1, self.BALL)
+        # a [type.1] that sets only its kick angle (as type 1's did before
+        # session 8 gave it its own place): the place stays the default's
+        with open(f"{ROOT}/params/kick.toml") as fh:
+            text = fh.read()
+        text = text[:text.index("\n[type.")] + "\n[type.1]\nlong_kick_angle_deg = 8.4\nsettle_time = 0.8\n"
+        p = searched_params(1, self.BALL, text)
         block = p["type"]["1"]
+        self.assertAlmostEqual(block["settle_time"], 0.8)
         self.assertAlmostEqual(block["long_kick_angle_deg"], self.BALL[2], places=4)
         self.assertNotIn("long_dist_to_ball", block)
         self.assertAlmostEqual(p["default"]["long_dist_to_ball"], self.BALL[0], places=4)

@@ -428,16 +428,30 @@ mod tests {
     }
 
     /// A type's keyframe pass place is optional, read as a triple and
-    /// checked; the other types keep none.
+    /// checked; the other types keep their own (the built-in file's: a
+    /// type with its own long-kick file sets one, the default has none).
     #[test]
     fn keyframe_pass_place_is_optional_and_checked() {
         let text = with_type0("keyframe_pass_place = [0.11, -0.02, 8.0]");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        let builtin = KickParameterSet::parse(Path::new("k.toml"), DEFAULT_KICK_TOML).unwrap();
         assert_eq!(
             set.for_type(RobotType::ALL[0]).keyframe_pass_place,
             [0.11, -0.02, 8.0]
         );
-        assert!(set
+        for t in &RobotType::ALL[1..] {
+            assert_eq!(
+                set.for_type(*t).keyframe_pass_place,
+                builtin.for_type(*t).keyframe_pass_place
+            );
+        }
+        // the built-in file's [default] block alone
+        let none = DEFAULT_KICK_TOML
+            .split("\n[type.")
+            .next()
+            .unwrap_or_default();
+        let default_only = KickParameterSet::parse(Path::new("k.toml"), none).unwrap();
+        assert!(default_only
             .for_type(RobotType::ALL[1])
             .keyframe_pass_place
             .is_empty());
