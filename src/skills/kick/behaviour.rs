@@ -355,9 +355,11 @@ impl KickBehaviour {
                     }
                     ApproachStep::Kick { side, direction } => {
                         let fresh = world.ball.time_since_seen(now).is_some_and(|a| a <= 0.1);
-                        let settled = self
-                            .standing_since
-                            .is_some_and(|s| now - s >= p.settle_time);
+                        let settle = match order.kind {
+                            KickKind::Long => p.settle_time,
+                            KickKind::Pass { .. } => p.pass_settle(),
+                        };
+                        let settled = self.standing_since.is_some_and(|s| now - s >= settle);
                         let placed = self.misplaced >= p.place_retries
                             || matches!(
                                 approach_with_side(

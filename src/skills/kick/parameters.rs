@@ -129,6 +129,14 @@ pub struct KickParameters {
     /// The walk stands this long in the kick pose before the kick starts,
     /// s (the body settles).
     pub settle_time: f64,
+    /// The passes' stand in the kick pose when it is not `settle_time`:
+    /// `[s]`. A type whose own long-kick motion needs a longer stand keeps
+    /// a shorter one for its passes: type 3's 5 m pass fell 13 times in 140
+    /// kicks with its step-in's 1.4 s, 5 in 140 with 0.8 s
+    /// (docs/BENCHMARKS.md, issue 7, session 8). Empty (or absent):
+    /// `settle_time`.
+    #[serde(default)]
+    pub pass_settle_time: Vec<f64>,
     /// After a kick, this long before the behaviour may kick again, s (the
     /// ball must have come to rest or been placed anew).
     pub rearm_after: f64,
@@ -175,6 +183,15 @@ pub const MOTION_PARAMETER_NAMES: [&str; 8] = [
 ];
 
 impl KickParameters {
+    /// How long the walk stands in the kick pose before a pass, s:
+    /// `pass_settle_time`, or `settle_time` when that is empty.
+    pub fn pass_settle(&self) -> f64 {
+        self.pass_settle_time
+            .first()
+            .copied()
+            .unwrap_or(self.settle_time)
+    }
+
     /// The eight motion parameters as a definition file lists them.
     pub fn motion(&self) -> MotionParameters {
         MotionParameters([
@@ -338,6 +355,11 @@ impl KickParameters {
                  kick angle deg], finite"
                     .to_owned(),
             );
+        }
+        if !(self.pass_settle_time.is_empty()
+            || matches!(self.pass_settle_time[..], [t] if t.is_finite() && (0.0..=3.0).contains(&t)))
+        {
+            return Err("pass_settle_time: [] or [s], s in [0, 3]".to_owned());
         }
         let rest = [
             self.long_dist_to_ball,
@@ -506,7 +528,15 @@ mod tests {
         let p = KickParameterSet::builtin();
         assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 1.4);
         assert_eq!(p.for_type(RobotType::ALL[4]).settle_time, 0.4);
+        // a type's passes may stand shorter than its long kick
+        assert_eq!(p.for_type(RobotType::ALL[4]).pass_settle(), 0.4);
+        let text = with_type0("pass_settle_time = [0.8]");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        assert_eq!(set.for_type(RobotType::ALL[0]).pass_settle(), 0.8);
+        assert_eq!(set.for_type(RobotType::ALL[0]).settle_time, 1.4);
         for bad in [
+            "pass_settle_time = [4.0]",
+            "pass_settle_time = [0.5, 0.6]",
             "settle_time = -0.1",
             "rearm_after = 1e9",
             "ball_max_age = nan",
