@@ -49,29 +49,37 @@ def ball_bounds(kind):
     return list(BALL_LO), hi
 
 
+def type_block(text, robot_type):
+    """Where `text` (a params file)'s [type.N] block lies: the end of its
+    header line and the start of the next table (or the text's end);
+    None without one."""
+    m = re.search(rf"(?m)^\[type\.{robot_type}\]\s*$", text)
+    if not m:
+        return None
+    end = re.compile(r"(?m)^\[").search(text, m.end())
+    return m.end(), end.start() if end else len(text)
+
+
 def with_type_values(text, robot_type, values):
     """`text` (a params file) with `values` set in its [type.N] block: the
     block's own lines of those names replaced, or a new block appended (a
     second [type.N] header is a TOML error)."""
     lines = [f"{name} = {v:.4f}" for name, v in values.items()]
-    m = re.search(rf"(?m)^\[type\.{robot_type}\]\s*$", text)
-    if not m:
+    span = type_block(text, robot_type)
+    if span is None:
         return text + f"\n[type.{robot_type}]\n" + "".join(l + "\n" for l in lines)
-    end = re.compile(r"(?m)^\[").search(text, m.end())
-    end = end.start() if end else len(text)
-    block = "".join(l for l in text[m.end():end].splitlines(keepends=True)
+    start, end = span
+    block = "".join(l for l in text[start:end].splitlines(keepends=True)
                     if l.split("=")[0].strip() not in values)
-    return text[:m.end()] + "\n" + "\n".join(lines) + block + text[end:]
+    return text[:start] + "\n" + "\n".join(lines) + block + text[end:]
 
 
 def type_block_names(text, robot_type):
     """The field names `text` (a params file) sets in its [type.N] block."""
-    m = re.search(rf"(?m)^\[type\.{robot_type}\]\s*$", text)
-    if not m:
+    span = type_block(text, robot_type)
+    if span is None:
         return set()
-    end = re.compile(r"(?m)^\[").search(text, m.end())
-    block = text[m.end():end.start() if end else len(text)]
-    return {l.split("=")[0].strip() for l in block.splitlines()
+    return {l.split("=")[0].strip() for l in text[span[0]:span[1]].splitlines()
             if "=" in l and not l.lstrip().startswith("#")}
 
 
