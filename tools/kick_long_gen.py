@@ -52,26 +52,37 @@ def clamp(v, lo, hi):
     return min(max(v, lo), hi)
 
 
+def onto_right(r):
+    """The hip and ankle rolls (deg) that put the weight over the right
+    (support) foot, the shift's: the right hip r, the left r - 7 (the
+    stand's 7 deg between the legs), the ankles against them."""
+    k = r - 7.0
+    return dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r)
+
+
+def onto_left(r):
+    """onto_right mirrored: the weight over the left (kicking) foot."""
+    return dict(left_hip_roll=-r, right_hip_roll=7.0 - r, left_ankle_roll=r,
+                right_ankle_roll=r - 7.0)
+
+
 def framed(p, middle):
     """Both kinds' frames (name, duration, saturate, joints) for the clipped
     genome p: shift the weight onto the right (support) foot, the kind's
     own frames (`middle(p, shift_roll)`), follow, recover, back to the
     walk's stand."""
     r = p["shift_roll"]
-    k = r - 7.0
     sh, sk = p["sup_hip"], p["sup_knee"]
     sa = clamp(-(sh + sk), -45, 70)
     frames = [("shift", p["shift_dur"], True, dict(
-        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
+        onto_right(r), hip_pitch=sh, knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0))]
     frames += middle(p, r)
     frames.append(("follow", p["follow_dur"], True, dict()))
     # recover with the torso leaning rec_lean forward over the feet: live,
     # the strike's reaction left the torso behind the feet (a backward fall)
     frames.append(("recover", p["recover_dur"], True, dict(
         hip_pitch=clamp(sh + p["rec_lean"], -25, 100), knee_pitch=sk, ankle_pitch=sa, hip_yaw_pitch=0,
-        left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-        shoulder_pitch=-90)))
+        **onto_right(r), shoulder_pitch=-90)))
     frames.append(("shift_back", p["back_dur"], True, dict(
         left_hip_roll=-STAND["roll"], right_hip_roll=STAND["roll"],
         left_ankle_roll=STAND["roll"], right_ankle_roll=-STAND["roll"],
@@ -422,19 +433,25 @@ def leg_angles(x, h, lean):
     return hip, knee, clamp(lean - hip - knee, -45, 70)
 
 
+def legs_at(left, right, lean):
+    """Hip, knee and ankle pitch of both legs (leg_angles) with the left
+    sole at `left` (x ahead of the hip, h under it, m), the right at
+    `right`, the torso leaning `lean` deg: the joints of a frame."""
+    j = {}
+    for side, (x, h) in (("left", left), ("right", right)):
+        a = leg_angles(x, h, lean)
+        j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
+                  side + "_ankle_pitch": a[2]})
+    return j
+
+
 def step_frames(p):
     """The step-in's lift and plant frames of the clipped step-in genome p
     (see NAMES_STEPIN)."""
-    legs = legs_at
-    lr = p["l_roll"]
-    lift = dict(left_hip_roll=-lr, right_hip_roll=7.0 - lr, left_ankle_roll=lr,
-                right_ankle_roll=lr - 7.0, hip_yaw_pitch=0)
-    lift.update(legs((p["l_x"], p["l_h"]), (p["l_sx"], p["l_h"] - p["l_lift"]), p["l_lean"]))
-    r = p["shift_roll"]
-    k = r - 7.0
-    plant = dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-                 hip_yaw_pitch=0)
-    plant.update(legs((p["p_bx"], p["p_h"] + p["p_dh"]), (p["p_fx"], p["p_h"]), p["p_lean"]))
+    lift = dict(onto_left(p["l_roll"]), hip_yaw_pitch=0)
+    lift.update(legs_at((p["l_x"], p["l_h"]), (p["l_sx"], p["l_h"] - p["l_lift"]), p["l_lean"]))
+    plant = dict(onto_right(p["shift_roll"]), hip_yaw_pitch=0)
+    plant.update(legs_at((p["p_bx"], p["p_h"] + p["p_dh"]), (p["p_fx"], p["p_h"]), p["p_lean"]))
     return [("lift", p["l_dur"], True, lift), ("plant", p["shift_dur"], True, plant)]
 
 
@@ -488,29 +505,12 @@ HI_RUNUP = HI_STEPIN + [0.6, 22.0, 0.14, 0.06, 0.195, 0.06, 35.0,
 RUNUP_BALL_HI = 0.80
 
 
-def legs_at(left, right, lean):
-    """Hip, knee and ankle pitch of both legs (leg_angles) with the left
-    sole at `left` (x ahead of the hip, h under it, m), the right at
-    `right`, the torso leaning `lean` deg: the joints of a frame."""
-    j = {}
-    for side, (x, h) in (("left", left), ("right", right)):
-        a = leg_angles(x, h, lean)
-        j.update({side + "_hip_pitch": a[0], side + "_knee_pitch": a[1],
-                  side + "_ankle_pitch": a[2]})
-    return j
-
-
 def runup_frames(p):
     """The run-up's step and land frames of the clipped run-up genome p
     (see NAMES_RUNUP)."""
-    r = p["s_roll"]
-    k = r - 7.0
-    step = dict(left_hip_roll=k, right_hip_roll=r, left_ankle_roll=-k, right_ankle_roll=-r,
-                hip_yaw_pitch=0)
+    step = dict(onto_right(p["s_roll"]), hip_yaw_pitch=0)
     step.update(legs_at((p["s_fx"], p["s_h"] - p["s_lift"]), (p["s_bx"], p["s_h"]), p["s_lean"]))
-    dr = p["d_roll"]
-    land = dict(left_hip_roll=-dr, right_hip_roll=7.0 - dr, left_ankle_roll=dr,
-                right_ankle_roll=dr - 7.0, hip_yaw_pitch=0)
+    land = dict(onto_left(p["d_roll"]), hip_yaw_pitch=0)
     land.update(legs_at((p["d_fx"], p["s_h"]), (p["d_bx"], p["s_h"]), p["d_lean"]))
     return [("step", p["s_dur"], True, step), ("land", p["d_dur"], True, land)]
 
