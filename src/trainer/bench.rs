@@ -541,11 +541,6 @@ fn run_stand(a: StandArgs) -> ExitCode {
         error!("--type 0..4 and a positive --seconds, please");
         return ExitCode::from(2);
     };
-    let mut data = match load_player_data(&a.common) {
-        Ok(d) => d,
-        Err(code) => return code,
-    };
-    data.order = Some(a.pose.order());
     let bench = StandBench {
         robot_type: a.robot_type,
         seconds: a.seconds,
@@ -559,7 +554,23 @@ fn run_stand(a: StandArgs) -> ExitCode {
         common: &a.common,
         plot: None,
     };
-    run_robot_bench(&bench, &run, &data.brains())
+    run_ordered_bench(&bench, &run, a.pose.order())
+}
+
+/// [`run_robot_bench`] with the players' data of `--data`, each player
+/// held to `order` (the stand and get-up benches: one order for the whole
+/// run).
+pub fn run_ordered_bench<B: RobotBench>(
+    bench: &B,
+    run: &BenchRun<'_>,
+    order: crate::strategy::Order,
+) -> ExitCode {
+    let mut data = match load_player_data(run.common) {
+        Ok(d) => d,
+        Err(code) => return code,
+    };
+    data.order = Some(order);
+    run_robot_bench(bench, run, &data.brains())
 }
 
 #[cfg(test)]

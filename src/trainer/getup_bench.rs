@@ -17,9 +17,7 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use tracing::error;
 
-use super::bench::{
-    load_player_data, run_robot_bench, BenchReport, BenchRow, BenchRun, RobotBench, RobotTrack,
-};
+use super::bench::{run_ordered_bench, BenchReport, BenchRow, BenchRun, RobotBench, RobotTrack};
 use super::cli::CommonArgs;
 use super::monitor::{AgentPose, Snapshot};
 use crate::protocol::RobotType;
@@ -324,11 +322,6 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         error!("--limit must be a positive number of seconds");
         return ExitCode::from(2);
     }
-    let mut data = match load_player_data(&a.common) {
-        Ok(d) => d,
-        Err(code) => return code,
-    };
-    data.order = Some(a.side.order());
     let bench = GetUpBench {
         robot_type: a.robot_type,
         side: a.side,
@@ -342,7 +335,7 @@ pub fn run_getup(a: GetUpArgs) -> ExitCode {
         common: &a.common,
         plot: None,
     };
-    run_robot_bench(&bench, &run, &data.brains())
+    run_ordered_bench(&bench, &run, a.side.order())
 }
 
 #[cfg(test)]

@@ -473,17 +473,111 @@ fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) ->
 
 #[cfg(test)]
 mod tests {
-    use super::{long_tolerances, pass_tolerances, KickKind, KickOrder};
+    use nalgebra::{Vector2, Vector3};
+
+    use super::{long_tolerances, pass_tolerances, KickBehaviour, KickKind, KickOrder};
     use crate::protocol::RobotType;
-    use crate::skills::kick::parameters::KickParameterSet;
+    use crate::skills::kick::approach::{approach, ApproachStep};
+    use crate::skills::kick::long_kick::LongKickMotion;
+    use crate::skills::kick::parameters::{KickParameterSet, KickParameters};
+    use crate::skills::kick::path::wanted_ball;
+    use crate::skills::kick::run_up::MAX_WAIT;
+    use crate::skills::kick::skill::KickSkill;
+    use crate::skills::stand::StandPose;
+    use crate::skills::walk::{WalkMode, WalkParameterSet, WalkSkill};
+    use crate::world::{World, WorldConfig};
+
+    /// Type 0's built-in kick parameters.
+    fn type0_parameters() -> KickParameters {
+        KickParameterSet::builtin()
+            .for_type(RobotType::ALL[0])
+            .clone()
+    }
+
+    /// When, from the first cycle with the ball lying still at the long
+    /// kick's place (t = 10 s), the walk first left its stand and the
+    /// keyframe kick began: type 0, the built-in data, `p` (straight kick).
+    fn first_walk_and_kick(p: &KickParameters) -> (Option<f64>, Option<f64>) {
+        let t0 = RobotType::ALL[0];
+        let walk_set = WalkParameterSet::builtin();
+        let stand = StandPose::builtin();
+        let mut walk = WalkSkill::new(walk_set.for_type(t0).clone(), t0, &stand);
+        let skill = KickSkill::new(p.clone(), walk_set.for_type(t0), t0, &stand);
+        let tolerances = long_tolerances(p, [0.0; 8]);
+        // the ball where the long kick's pose wants it, right foot
+        let stance = *skill.stance();
+        let mut q = p.clone();
+        q.dist_to_ball = tolerances.dist_to_ball + tolerances.place_dx;
+        q.rel_desired_pos_y = tolerances.rel_desired_pos_y + tolerances.place_dy;
+        let sign = -1.0;
+        let ball = wanted_ball(&q, &stance, sign, Vector2::new(1.0, 0.0))
+            - Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
+        assert!(
+            matches!(
+                approach(p, &tolerances, &stance, ball, 0.0),
+                ApproachStep::Kick { .. }
+            ),
+            "the test's ball {ball:?} is not in the kick pose"
+        );
+        let mut behaviour =
+            KickBehaviour::new(skill).with_long_motion(LongKickMotion::builtin(), t0);
+        let order = KickOrder::parse("long").expect("a valid order");
+        let mut world = World::new(WorldConfig::default());
+        let (mut walked, mut kicked) = (None, None);
+        for i in 0..400 {
+            let now = 10.0 + f64::from(i) * 0.02;
+            world.time = Some(now);
+            world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
+            world.ball.last_seen = Some(now);
+            behaviour.step(&order, &world, &mut walk, None);
+            if walked.is_none() && walk.engine().mode() != WalkMode::Standing {
+                walked = Some(now - 10.0);
+            }
+            if behaviour.kicking() {
+                kicked = Some(now - 10.0);
+                break;
+            }
+        }
+        (walked, kicked)
+    }
+
+    /// The run-up in the behaviour (src/skills/kick/run_up.rs): settled in
+    /// the long kick's pose, a positive `run_up_time` walks first and
+    /// kicks only after it (at a swing start, at the latest `MAX_WAIT`
+    /// later); with 0 the keyframe kick starts from the stand, the walk
+    /// never stepping.
+    #[test]
+    fn a_long_kick_with_a_run_up_walks_first_and_kicks_after_it() {
+        let mut p = type0_parameters();
+        p.long_kick_angle_deg = 0.0;
+        p.long_keyframe = true;
+        p.run_up_time = 0.0;
+        let (walked, kicked) = first_walk_and_kick(&p);
+        let standing = kicked.expect("no kick without a run-up");
+        assert_eq!(walked, None, "walked before a kick without a run-up");
+        assert!(standing >= p.settle_time, "kicked at {standing} s");
+
+        p.run_up_time = 0.8;
+        p.run_up_speed = 0.3;
+        let (walked, kicked) = first_walk_and_kick(&p);
+        let walked = walked.expect("the run-up never walked");
+        let kicked = kicked.expect("the run-up never kicked");
+        assert!(
+            (walked - standing).abs() < 0.1,
+            "the run-up began at {walked} s, the standing kick at {standing} s"
+        );
+        assert!(
+            kicked >= walked + p.run_up_time - 0.05
+                && kicked <= walked + p.run_up_time + MAX_WAIT + 0.05,
+            "walked at {walked} s, kicked at {kicked} s"
+        );
+    }
 
     /// The keyframe kick's box: its own ball place and lateral tolerance,
     /// the IK kick's depth moved to that place, a setplay's deltas on top.
     #[test]
     fn long_tolerances_use_the_keyframe_kicks_place_and_width() {
-        let mut p = KickParameterSet::builtin()
-            .for_type(RobotType::ALL[0])
-            .clone();
+        let mut p = type0_parameters();
         p.long_dist_to_ball = 0.11;
         p.long_max_y_error = 0.012;
         p.dist_to_ball = 0.06;
