@@ -26,7 +26,7 @@ Writes --out/log.jsonl (one line a sample), --out/best.json (the best
 genome so far) and --out/mean.json (the search distribution's mean, which
 a noisy score makes the better pick to re-measure). Dev tool: it only runs nao3d commands.
 """
-import argparse, json, os, re, statistics, subprocess, sys
+import argparse, json, math, os, re, statistics, subprocess, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import kick_long_gen as gen
@@ -163,15 +163,38 @@ def write_param_genes(folder, robot_type, specs, values):
         fh.write(with_type_values(text, robot_type, vals))
 
 
+def merged_report(reports):
+    """One bench report of several (`--kick long,long@90`: one bench run a
+    kick): their rows together, and the settings score() reads over all of
+    them (the median |direction error|, None without one, as the bench's)."""
+    rows = [r for rep in reports for r in rep["rows"]]
+    dirs = [abs(r["values"][1]) for r in rows
+            if len(r["values"]) > 1 and isinstance(r["values"][1], (int, float))
+            and math.isfinite(r["values"][1])]
+    return {"columns": reports[0]["columns"] if reports else [], "rows": rows,
+            "settings": {"median_abs_dir_err_deg": statistics.median(dirs) if dirs else None}}
+
+
+def kicks_of(kick):
+    """The kicks of --kick: one ("long", "pass:5@45") or several, comma-separated."""
+    return [k.strip() for k in kick.split(",") if k.strip()]
+
+
 def run(nao3d, args, folder, x, base):
-    """`nao3d bench kick --json` on a data folder for genome x: its stdout."""
+    """`nao3d bench kick --json` on a data folder for genome x: its stdout
+    (with several kicks in --kick, one run each and their merged_report)."""
     make_data(args.root, folder, x, base, args.type, args.kick_toml, args.kind)
     specs = getattr(args, "param_specs", [])
     n = len(gen.KINDS[args.kind][0]) + len(BALL)
     write_param_genes(folder, args.type, specs, x[n:n + len(specs)])
-    cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", args.kick,
-           "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout
+    outs = []
+    for kick in kicks_of(args.kick):
+        cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", kick,
+               "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
+        outs.append(subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout)
+    if len(outs) == 1:
+        return outs[0]
+    return json.dumps(merged_report([json.loads(o.strip().splitlines()[-1]) for o in outs]))
 
 
 def main():
@@ -179,7 +202,9 @@ def main():
 
     a = argparse.ArgumentParser()
     a.add_argument("--type", type=int, default=0)
-    a.add_argument("--kick", default="long")
+    a.add_argument("--kick", default="long",
+                   help="the kick bench's --kick; several comma-separated (long,long@90): "
+                        "--trials kicks of each, scored together")
     a.add_argument("--trials", type=int, default=3)
     a.add_argument("--generations", type=int, default=30)
     a.add_argument("--popsize", type=int, default=8)
@@ -232,7 +257,7 @@ def main():
 
     def scored(report):
         """score() of a bench report with this run's weights."""
-        return score(report, args.trials, args.height_gain, args.fall_penalty, args.dir_weight,
+        return score(report, args.trials * len(kicks_of(args.kick)), args.height_gain, args.fall_penalty, args.dir_weight,
                      args.launch_gain, args.median, args.foot_gain)
     if args.eval:
         x = json.loads(open(args.eval).read())

@@ -56,5 +56,34 @@ class BallGenes(unittest.TestCase):
         self.assertEqual(cma_kick.type_block_names(text, 4), set())
 
 
+class SeveralKicks(unittest.TestCase):
+    @staticmethod
+    def report(rows):
+        return {"columns": ["travel_m", "dir_err_deg"], "rows": [{"values": v} for v in rows],
+                "settings": {}}
+
+    def test_kicks_of_splits_a_comma_list(self):
+        self.assertEqual(cma_kick.kicks_of("long"), ["long"])
+        self.assertEqual(cma_kick.kicks_of("long, long@90,"), ["long", "long@90"])
+
+    def test_merged_report_scores_the_rows_of_every_kick(self):
+        # straight: 7 m and 8 m, 2 and 4 deg; 90 deg: 1 m (a fall), 6 m, -10 deg and a
+        # short kick without a direction (the bench writes null)
+        a = self.report([[7.0, 2.0, None, 4.8, 0.0, 0.3, 5.0, 7.0, 4.0],
+                         [8.0, -4.0, None, 4.8, 0.0, 0.3, 5.0, 7.5, 4.2]])
+        b = self.report([[1.0, -10.0, None, 9.0, 1.0, 0.1, 2.0, 2.0, 3.0],
+                         [6.0, None, None, 9.0, 0.0, 0.3, 5.0, 6.0, 4.0]])
+        m = cma_kick.merged_report([a, b])
+        self.assertEqual(len(m["rows"]), 4)
+        self.assertAlmostEqual(m["settings"]["median_abs_dir_err_deg"], 4.0)
+        f, mean, falls, _ = cma_kick.score(m, 4, height_gain=0.0, fall_penalty=20.0, dir_weight=0.1)
+        self.assertAlmostEqual(mean, 5.5)
+        self.assertEqual(falls, 1.0)
+        # one fall in 4 kicks: 20 / 4; 4 deg at 0.1 a deg
+        self.assertAlmostEqual(f, 5.5 - 5.0 - 0.4)
+        self.assertIsNone(cma_kick.merged_report([self.report([[0.2, None]])])["settings"]
+                          ["median_abs_dir_err_deg"])
+
+
 if __name__ == "__main__":
     unittest.main()
