@@ -527,7 +527,8 @@ mod tests {
         // the behaviour's timings are data too, and checked
         let p = KickParameterSet::builtin();
         assert_eq!(p.for_type(RobotType::ALL[0]).settle_time, 1.4);
-        assert_eq!(p.for_type(RobotType::ALL[4]).settle_time, 0.4);
+        // type 4's step-in stands 1.4 s (session 9), its passes the default 0.4 s
+        assert_eq!(p.for_type(RobotType::ALL[4]).settle_time, 1.4);
         // a type's passes may stand shorter than its long kick
         assert_eq!(p.for_type(RobotType::ALL[4]).pass_settle(), 0.4);
         let text = with_type0("pass_settle_time = [0.8]");
