@@ -140,6 +140,20 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     return f, mean, falls, max(height, default=0.0)
 
 
+def speeds(report):
+    """The median launch and foot speeds (m/s) of a bench report's kicks
+    (its launch_mps and foot_mps columns; None without them): logged with
+    each sample, so a search's fastest strike can be read off its log."""
+    cols = report.get("columns", [])
+    out = {}
+    for key in ("launch_mps", "foot_mps"):
+        i = cols.index(key) if key in cols else None
+        vals = [r["values"][i] for r in report["rows"]
+                if i is not None and len(r["values"]) > i and r["values"][i] is not None]
+        out[key] = statistics.median(vals) if vals else None
+    return out
+
+
 def parse_param_genes(text):
     """--param-genes "name:lo:hi:start,...": (name, lo, hi, start) each, for
     params/kick.toml fields searched with the motion (the run-up's)."""
@@ -260,11 +274,16 @@ def main():
     failures = 0
     log = open(f"{args.out}/log.jsonl", "a")
 
+    last = {}
+
     def evaluate(x, folder):
         nonlocal failures
+        last.clear()
         try:
             out = run(nao3d, args, folder, x, base)
-            r = scored(json.loads(out.strip().splitlines()[-1]))
+            report = json.loads(out.strip().splitlines()[-1])
+            r = scored(report)
+            last.update(speeds(report))
         except Exception as e:  # a failed run scores as the worst
             print("failed:", e, file=sys.stderr)
             failures += 1
@@ -280,14 +299,14 @@ def main():
             best_scores.append(f)
             best = (sum(best_scores) / len(best_scores), best[1])
             log.write(json.dumps(dict(gen=g, k="best", f=f, avg=best[0], mean=mean, falls=falls,
-                                      z=z, x=best[1])) + "\n")
+                                      z=z, **last, x=best[1])) + "\n")
         us = es.ask()
         fs = []
         for k, u in enumerate(us):
             x = to_x(u)
             f, mean, falls, z = evaluate(x, f"{args.out}/s{k}")
             fs.append(-f)
-            log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, z=z, x=x)) + "\n")
+            log.write(json.dumps(dict(gen=g, k=k, f=f, mean=mean, falls=falls, z=z, **last, x=x)) + "\n")
             log.flush()
             if f > best[0]:
                 best = (f, x)

@@ -56,5 +56,23 @@ class BallGenes(unittest.TestCase):
         self.assertEqual(cma_kick.type_block_names(text, 4), set())
 
 
+class Speeds(unittest.TestCase):
+    COLUMNS = ["travel_m", "dir_err_deg", "dist_err_m", "contact_s", "fell", "max_ball_z_m",
+               "roll_s", "launch_mps", "foot_mps", "wall_s"]
+
+    def test_the_medians_of_the_launch_and_foot_columns(self):
+        rows = [dict(values=[8.0, 1.0, None, 4.0, 0.0, 0.3, 5.0, l, f, 2.0])
+                for l, f in ((7.9, 3.8), (8.1, 4.1), (6.0, 4.6))]
+        s = cma_kick.speeds(dict(columns=self.COLUMNS, rows=rows))
+        self.assertAlmostEqual(s["launch_mps"], 7.9)
+        self.assertAlmostEqual(s["foot_mps"], 4.1)
+
+    def test_a_report_without_the_columns_or_rows_gives_none(self):
+        self.assertEqual(cma_kick.speeds(dict(columns=["travel_m"], rows=[dict(values=[8.0])])),
+                         dict(launch_mps=None, foot_mps=None))
+        self.assertEqual(cma_kick.speeds(dict(columns=self.COLUMNS, rows=[])),
+                         dict(launch_mps=None, foot_mps=None))
+
+
 if __name__ == "__main__":
     unittest.main()
