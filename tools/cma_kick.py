@@ -140,16 +140,24 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     return f, mean, falls, max(height, default=0.0)
 
 
+def column(report, key):
+    """The non-null values of a bench report's column `key` ([] without
+    that column)."""
+    cols = report.get("columns", [])
+    if key not in cols:
+        return []
+    i = cols.index(key)
+    return [r["values"][i] for r in report["rows"]
+            if len(r["values"]) > i and r["values"][i] is not None]
+
+
 def speeds(report):
     """The median launch and foot speeds (m/s) of a bench report's kicks
     (its launch_mps and foot_mps columns; None without them): logged with
     each sample, so a search's fastest strike can be read off its log."""
-    cols = report.get("columns", [])
     out = {}
     for key in ("launch_mps", "foot_mps"):
-        i = cols.index(key) if key in cols else None
-        vals = [r["values"][i] for r in report["rows"]
-                if i is not None and len(r["values"]) > i and r["values"][i] is not None]
+        vals = column(report, key)
         out[key] = statistics.median(vals) if vals else None
     return out
 
@@ -181,12 +189,12 @@ def merged_report(reports):
     """One bench report of several (`--kick long,long@90`: one bench run a
     kick): their rows together, and the settings score() reads over all of
     them (the median |direction error|, None without one, as the bench's)."""
-    rows = [r for rep in reports for r in rep["rows"]]
-    dirs = [abs(r["values"][1]) for r in rows
-            if len(r["values"]) > 1 and isinstance(r["values"][1], (int, float))
-            and math.isfinite(r["values"][1])]
-    return {"columns": reports[0]["columns"] if reports else [], "rows": rows,
-            "settings": {"median_abs_dir_err_deg": statistics.median(dirs) if dirs else None}}
+    merged = {"columns": reports[0]["columns"] if reports else [],
+              "rows": [r for rep in reports for r in rep["rows"]]}
+    dirs = [abs(v) for v in column(merged, "dir_err_deg")
+            if isinstance(v, (int, float)) and math.isfinite(v)]
+    merged["settings"] = {"median_abs_dir_err_deg": statistics.median(dirs) if dirs else None}
+    return merged
 
 
 def kicks_of(kick):
