@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 import kick_long_gen as gen
-from test_kick_long_gen import random_genome
+from test_kick_long_gen import keeps_ball_genes, random_genome
 
 
 def sole(j, side, lean):
@@ -39,12 +39,8 @@ class RunupKind(unittest.TestCase):
             self.assertEqual(frames[2:], gen.frames_of_stepin(stepin))
 
     def test_runup_of_stepin_keeps_the_ball_genes_after_the_motion(self):
-        ball = [0.45, -0.02, 7.0]
-        out = gen.runup_of_stepin(list(gen.X0_STEPIN) + ball)
-        self.assertEqual(len(out), len(gen.NAMES_RUNUP) + len(ball))
-        self.assertEqual(out[-len(ball):], ball)
-        self.assertEqual(out[len(gen.X0_STEPIN):len(gen.NAMES_RUNUP)],
-                         gen.X0_RUNUP[len(gen.X0_STEPIN):])
+        keeps_ball_genes(self, gen.runup_of_stepin, gen.X0_STEPIN, gen.NAMES_RUNUP,
+                         gen.X0_RUNUP, [0.45, -0.02, 7.0])
 
     def test_step_lifts_the_kicking_foot_ahead_with_the_weight_on_the_support_foot(self):
         r = random.Random(29)
