@@ -121,7 +121,7 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
 
 
 def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, dir_weight=0.1,
-          launch_gain=0.0, use_median=False, foot_gain=0.0):
+          launch_gain=0.0, use_median=False, foot_gain=0.0, spread_weight=0.0):
     rows = report["rows"]
     launch = [r["values"][7] for r in rows if len(r["values"]) > 7]
     travel = [r["values"][0] for r in rows]
@@ -137,6 +137,10 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     foot = [r["values"][8] for r in rows if len(r["values"]) > 8]
     if foot and foot_gain:
         f += foot_gain * statistics.median(foot)
+    # --spread-weight: a strike whose travel swings between a lofted and a
+    # driven kick with the ball's place scores lower than an even one
+    if spread_weight and len(travel) > 1:
+        f -= spread_weight * statistics.pstdev(travel)
     return f, mean, falls, max(height, default=0.0)
 
 
@@ -197,6 +201,39 @@ def merged_report(reports):
     return merged
 
 
+def gene_stds(text, free_names):
+    """--stds "name:factor,...": pycma's CMA_stds for the free genes (in
+    --free's order), 1 for a gene not named: a gene whose useful steps are
+    much smaller than its bounds (the ball's distance: mm in a 0.31 m
+    range) searched at a fraction of --sigma. Unknown or non-free names are
+    errors."""
+    factors = {n: 1.0 for n in free_names}
+    for item in filter(None, (text or "").split(",")):
+        name, f = item.split(":")
+        if name not in factors:
+            raise ValueError(f"--stds: {name} is not a free gene")
+        factors[name] = float(f)
+    return [factors[n] for n in free_names]
+
+
+def jitter_offsets(jitter):
+    """The ball-distance offsets (m) of --ball-jitter J: -J, 0, +J (only 0
+    without a jitter)."""
+    return [-jitter, 0.0, jitter] if jitter else [0.0]
+
+
+def with_ball_offset(x, kind, offset):
+    """Genome x with its long_dist_to_ball gene (the first ball gene,
+    after the kind's motion genes) moved by `offset` m; the rest unchanged:
+    --ball-jitter scores a strike at the ball's place and a few mm either
+    side (session 9: the approach leaves the true place with an sd of 3-5
+    mm, and 2-3 mm decide a lofted from a driven kick)."""
+    n = len(gen.KINDS[kind][0])
+    out = list(x)
+    out[n] += offset
+    return out
+
+
 def kicks_of(kick):
     """The kicks of --kick: one ("long", "pass:5@45") or several, comma-separated."""
     return [k.strip() for k in kick.split(",") if k.strip()]
@@ -205,15 +242,17 @@ def kicks_of(kick):
 def run(nao3d, args, folder, x, base):
     """`nao3d bench kick --json` on a data folder for genome x: its stdout
     (with several kicks in --kick, one run each and their merged_report)."""
-    make_data(args.root, folder, x, base, args.type, args.kick_toml, args.kind)
     specs = getattr(args, "param_specs", [])
     n = len(gen.KINDS[args.kind][0]) + len(BALL)
-    write_param_genes(folder, args.type, specs, x[n:n + len(specs)])
     outs = []
-    for kick in kicks_of(args.kick):
-        cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", kick,
-               "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
-        outs.append(subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout)
+    for offset in jitter_offsets(getattr(args, "ball_jitter", 0.0)):
+        xo = with_ball_offset(x, args.kind, offset)
+        make_data(args.root, folder, xo, base, args.type, args.kick_toml, args.kind)
+        write_param_genes(folder, args.type, specs, xo[n:n + len(specs)])
+        for kick in kicks_of(args.kick):
+            cmd = [nao3d, "bench", "kick", "--type", str(args.type), "--kick", kick,
+                   "--trials", str(args.trials), "--servers", str(args.servers), "--json", "--data", folder]
+            outs.append(subprocess.run(cmd, capture_output=True, text=True, timeout=600).stdout)
     if len(outs) == 1:
         return outs[0]
     return json.dumps(merged_report([json.loads(o.strip().splitlines()[-1]) for o in outs]))
@@ -258,6 +297,13 @@ def main():
     a.add_argument("--reeval", action="store_true",
                    help="re-measure the incumbent every generation; its score is the mean of "
                         "all its measures (a lucky first measure does not stay best)")
+    a.add_argument("--ball-jitter", type=float, default=0.0,
+                   help="m: score each genome at long_dist_to_ball -J, +0 and +J (--trials kicks "
+                        "each), so a strike that keeps its travel over the approach's spread wins")
+    a.add_argument("--spread-weight", type=float, default=0.0,
+                   help="score lost per metre of the travel's standard deviation over all its kicks")
+    a.add_argument("--stds", help="name:factor,... : a free gene's step as a fraction of --sigma "
+                   "(pycma's CMA_stds; 1 for the others)")
     a.add_argument("--params-file", help="the run's params/kick.toml (default: the worktree's)")
     a.add_argument("--param-genes", help="name:lo:hi:start,... : params/kick.toml fields searched "
                    "with the motion, after the ball genes, written into [type.N]")
@@ -279,8 +325,9 @@ def main():
 
     def scored(report):
         """score() of a bench report with this run's weights."""
-        return score(report, args.trials * len(kicks_of(args.kick)), args.height_gain, args.fall_penalty, args.dir_weight,
-                     args.launch_gain, args.median, args.foot_gain)
+        runs = len(kicks_of(args.kick)) * len(jitter_offsets(args.ball_jitter))
+        return score(report, args.trials * runs, args.height_gain, args.fall_penalty, args.dir_weight,
+                     args.launch_gain, args.median, args.foot_gain, args.spread_weight)
     if args.eval:
         x = json.loads(open(args.eval).read())
         out = run(nao3d, args, f"{args.out}/eval", x, base)
@@ -300,8 +347,10 @@ def main():
         for i, v in zip(free, u):
             x[i] = lo[i] + min(max(v, 0.0), 1.0) * (hi[i] - lo[i])
         return x
-    es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma,
-                                  {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9})
+    opts = {"popsize": args.popsize, "bounds": [0, 1], "verbose": -9}
+    if args.stds:
+        opts["CMA_stds"] = gene_stds(args.stds, [names[i] for i in free])
+    es = cma.CMAEvolutionStrategy(to_u(x0), args.sigma, opts)
     best = (-1e9, None)
     best_scores = []
     failures = 0

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Tests of tools/cma_kick.py's data folders (session 8):
 python3 -m unittest discover -s tools -p 'test_*.py'"""
+import argparse
 import json
 import os
+import statistics
 import tempfile
 import tomllib
 import unittest
@@ -101,6 +103,64 @@ class Speeds(unittest.TestCase):
                          dict(launch_mps=None, foot_mps=None))
         self.assertEqual(cma_kick.speeds(dict(columns=self.COLUMNS, rows=[])),
                          dict(launch_mps=None, foot_mps=None))
+
+
+class BallJitter(unittest.TestCase):
+    """--ball-jitter: each genome scored at its ball distance and J either
+    side; --spread-weight: the travel's spread costs score (session 10)."""
+
+    def test_offsets_and_only_the_distance_gene_moves(self):
+        self.assertEqual(cma_kick.jitter_offsets(0.0), [0.0])
+        self.assertEqual(cma_kick.jitter_offsets(0.004), [-0.004, 0.0, 0.004])
+        n = len(gen.KINDS["stepin"][0])
+        x = list(range(n)) + [0.17, -0.01, 9.5]
+        y = cma_kick.with_ball_offset(x, "stepin", -0.004)
+        self.assertAlmostEqual(y[n], 0.166)
+        self.assertEqual(y[:n] + y[n + 1:], x[:n] + x[n + 1:])
+        self.assertEqual(x[n], 0.17)
+
+    def test_gene_stds_scales_the_named_genes_only(self):
+        self.assertEqual(cma_kick.gene_stds("long_dist_to_ball:0.2", ["st_hip", "long_dist_to_ball"]),
+                         [1.0, 0.2])
+        self.assertEqual(cma_kick.gene_stds(None, ["st_hip"]), [1.0])
+        with self.assertRaises(ValueError):
+            cma_kick.gene_stds("st_knee:0.5", ["st_hip"])
+
+    def test_run_benches_each_offset_with_its_own_ball_place(self):
+        # a stand-in nao3d: one kick whose travel is the data folder's
+        # [type.1] long_dist_to_ball, so the merged report shows which
+        # places were benched
+        with tempfile.TemporaryDirectory() as tmp:
+            fake = f"{tmp}/nao3d"
+            with open(fake, "w") as fh:
+                fh.write("#!/usr/bin/env python3\n"
+                         "import json, sys, tomllib\n"
+                         "d = sys.argv[sys.argv.index('--data') + 1]\n"
+                         "p = tomllib.load(open(d + '/params/kick.toml', 'rb'))\n"
+                         "v = p['type']['1']['long_dist_to_ball']\n"
+                         "print(json.dumps({'columns': ['travel_m', 'dir_err_deg'], "
+                         "'rows': [{'values': [v, 1.0, None, 4.4, 0.0, 0.0]}], 'settings': {}}))\n")
+            os.chmod(fake, 0o755)
+            n = len(gen.KINDS["stepin"][0])
+            with open(f"{ROOT}/tools/kick_long_stepin_type1.json") as fh:
+                x = json.load(fh)[:n] + [0.17, -0.01, 9.5]
+            with open(f"{ROOT}/params/kick.toml") as fh:
+                text = fh.read()
+            args = argparse.Namespace(root=ROOT, type=1, kick_toml=text, kind="stepin", kick="long",
+                                      trials=1, servers=1, param_specs=[], ball_jitter=0.004)
+            out = json.loads(cma_kick.run(fake, args, f"{tmp}/data", x, None))
+            travel = sorted(r["values"][0] for r in out["rows"])
+            for got, want in zip(travel, [0.166, 0.17, 0.174]):
+                self.assertAlmostEqual(got, want, places=4)
+            self.assertEqual(len(travel), 3)
+            # the spread of those three travels costs score at the weight
+            # asked, and nothing without one
+            sd = statistics.pstdev(travel)
+            f0 = cma_kick.score(out, 3, height_gain=0.0, dir_weight=0.0)[0]
+            f1 = cma_kick.score(out, 3, height_gain=0.0, dir_weight=0.0, spread_weight=2.0)[0]
+            self.assertAlmostEqual(f0, 0.17, places=4)
+            self.assertAlmostEqual(f0 - f1, 2.0 * sd)
+            self.assertGreater(sd, 0.003)
 
 
 if __name__ == "__main__":
