@@ -179,6 +179,7 @@ impl KickBehaviour {
         };
         let s = player.step(CYCLE, &body);
         if tracing::enabled!(tracing::Level::DEBUG) {
+            log_body(world, Some(&s.targets), "keyframe kick body");
             // feet and ball in the torso's ground-aligned frame, for tuning
             // the strike's contact (foot height, its place against the ball)
             let r = world.body.orientation.rotation();
@@ -338,6 +339,9 @@ impl KickBehaviour {
                 let step =
                     approach_with_side(p, &tolerances, self.skill.stance(), ball, relative, hint);
                 self.in_pose = matches!(step, ApproachStep::Kick { .. });
+                if tracing::enabled!(tracing::Level::DEBUG) {
+                    log_body(world, None, "kick approach body");
+                }
                 tracing::debug!(
                     time = now,
                     ball_x = ball.x,
@@ -422,6 +426,77 @@ impl KickBehaviour {
             }
         }
     }
+}
+
+/// The leg joints in [`log_body`]'s order: left then right, yaw-pitch,
+/// roll, pitch, knee, ankle pitch, ankle roll.
+const LEG_JOINTS: [crate::protocol::JointId; 12] = {
+    use crate::protocol::JointId::*;
+    [
+        LeftHipYawPitch,
+        LeftHipRoll,
+        LeftHipPitch,
+        LeftKneePitch,
+        LeftAnklePitch,
+        LeftAnkleRoll,
+        RightHipYawPitch,
+        RightHipRoll,
+        RightHipPitch,
+        RightKneePitch,
+        RightAnklePitch,
+        RightAnkleRoll,
+    ]
+};
+
+/// A debug line of the body's state for tracing the kick's start and its
+/// strike (tilt, gyro, sole forces, each sole's lowest point under the
+/// torso, the leg joints measured and, while a keyframe plays, targeted;
+/// degrees): what decides whether a kick from the settled pose meets the
+/// ball. Session 10 (type 0 at 45 deg, docs/BENCHMARKS.md): the kicks that
+/// fell started from the same state as the others and stubbed the kicking
+/// toe at the strike's start, the lowest points showed it.
+fn log_body(world: &World, targets: Option<&Joints<Option<f64>>>, what: &'static str) {
+    let up = world.body.orientation.rotation().column(2).z;
+    let deg = |v: f64| (v.to_degrees() * 10.0).round() / 10.0;
+    let measured: Vec<f64> = LEG_JOINTS
+        .iter()
+        .map(|j| deg(world.body.joints[*j]))
+        .collect();
+    let wanted: Option<Vec<f64>> = targets.map(|t| {
+        LEG_JOINTS
+            .iter()
+            .map(|j| t[*j].map_or(f64::NAN, deg))
+            .collect()
+    });
+    let g = world.body.gyro;
+    let forces: Vec<f64> = world
+        .body
+        .feet
+        .iter()
+        .map(|f| (f.force.z * 10.0).round() / 10.0)
+        .collect();
+    // each sole's lowest hull point under the torso, m (the kicking toe's
+    // clearance over the support sole)
+    let up_torso = world.body.orientation.rotation().transpose() * Vector3::z();
+    let mut low = [f64::NEG_INFINITY; 2];
+    crate::world::kinematics::for_each_hull_point(&world.body.model, &world.body.poses, |b, p| {
+        let i = match b {
+            crate::world::robot_model::Body::LeftFoot => 0,
+            crate::world::robot_model::Body::RightFoot => 1,
+            _ => return,
+        };
+        low[i] = low[i].max(-p.dot(&up_torso));
+    });
+    tracing::debug!(
+        time = world.time.unwrap_or(0.0),
+        low = ?[(low[0] * 1e4).round() / 1e4, (low[1] * 1e4).round() / 1e4],
+        tilt_deg = deg(up.clamp(-1.0, 1.0).acos()),
+        gyro = ?[deg(g.x), deg(g.y), deg(g.z)],
+        forces = ?forces,
+        legs = ?measured,
+        targets = ?wanted,
+        "{what}"
+    );
 }
 
 /// The keyframe kick's approach tolerances: the IK kick's box depth and
