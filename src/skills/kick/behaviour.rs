@@ -428,25 +428,13 @@ impl KickBehaviour {
     }
 }
 
-/// The leg joints in [`log_body`]'s order: left then right, yaw-pitch,
-/// roll, pitch, knee, ankle pitch, ankle roll.
-const LEG_JOINTS: [crate::protocol::JointId; 12] = {
-    use crate::protocol::JointId::*;
-    [
-        LeftHipYawPitch,
-        LeftHipRoll,
-        LeftHipPitch,
-        LeftKneePitch,
-        LeftAnklePitch,
-        LeftAnkleRoll,
-        RightHipYawPitch,
-        RightHipRoll,
-        RightHipPitch,
-        RightKneePitch,
-        RightAnklePitch,
-        RightAnkleRoll,
-    ]
-};
+/// The leg joints in [`log_body`]'s order: left then right, each hip to
+/// ankle ([`Side::leg_joints`]).
+fn leg_joints() -> impl Iterator<Item = crate::protocol::JointId> {
+    [Side::Left, Side::Right]
+        .into_iter()
+        .flat_map(|s| s.leg_joints())
+}
 
 /// A debug line of the body's state for tracing the kick's start and its
 /// strike (tilt, gyro, sole forces, each sole's lowest point under the
@@ -458,16 +446,9 @@ const LEG_JOINTS: [crate::protocol::JointId; 12] = {
 fn log_body(world: &World, targets: Option<&Joints<Option<f64>>>, what: &'static str) {
     let up = world.body.orientation.rotation().column(2).z;
     let deg = |v: f64| (v.to_degrees() * 10.0).round() / 10.0;
-    let measured: Vec<f64> = LEG_JOINTS
-        .iter()
-        .map(|j| deg(world.body.joints[*j]))
-        .collect();
-    let wanted: Option<Vec<f64>> = targets.map(|t| {
-        LEG_JOINTS
-            .iter()
-            .map(|j| t[*j].map_or(f64::NAN, deg))
-            .collect()
-    });
+    let measured: Vec<f64> = leg_joints().map(|j| deg(world.body.joints[j])).collect();
+    let wanted: Option<Vec<f64>> =
+        targets.map(|t| leg_joints().map(|j| t[j].map_or(f64::NAN, deg)).collect());
     let g = world.body.gyro;
     let forces: Vec<f64> = world
         .body
