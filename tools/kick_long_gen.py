@@ -414,7 +414,12 @@ HI_STEPIN = HI_CATCH + [0.6, 22.0, 0.12, 0.195, 0.12, 0.06, 35.0,
 # genes): the support foot steps about 0.1 m toward it
 STEPIN_BALL_HI = 0.40
 # the NAO's thigh and shin, m (the hip-knee and knee-ankle offsets of the
-# server's nao.rsg)
+# server's nao.rsg): type 0's legs. leg_angles() uses them for every type,
+# so on types 1-4 (longer thighs and shins) the step genes (l_*, p_*: a
+# sole's place under the hip) name a nominal place, not the real one; each
+# type's genome was searched on its own robot through this same mapping,
+# so its file regenerates unchanged (a per-type geometry here would change
+# every installed type file)
 THIGH, SHIN = 0.100, 0.1029
 
 
