@@ -234,6 +234,21 @@ def with_ball_offset(x, kind, offset):
     return out
 
 
+def free_indices(names, free, param_names=()):
+    """The searched coordinates of genome `names`: every one without --free,
+    else --free's names, and always the --param-genes fields (`param_names`):
+    naming them in --param-genes asks for their search. An unknown name is
+    an error that says which."""
+    if not free:
+        return list(range(len(names)))
+    wanted = [n for n in free.split(",") if n]
+    wanted += [n for n in param_names if n not in wanted]
+    unknown = [n for n in wanted if n not in names]
+    if unknown:
+        raise SystemExit(f"--free: no gene {', '.join(unknown)} in this genome")
+    return [names.index(n) for n in wanted]
+
+
 def kicks_of(kick):
     """The kicks of --kick: one ("long", "pass:5@45") or several, comma-separated."""
     return [k.strip() for k in kick.split(",") if k.strip()]
@@ -339,7 +354,7 @@ def main():
         return
     # search in [0, 1] per free coordinate
     names = knames + BALL + [s[0] for s in specs]
-    free = [names.index(n) for n in args.free.split(",")] if args.free else list(range(len(names)))
+    free = free_indices(names, args.free, [s[0] for s in specs])
     to_u = lambda x: [(x[i] - lo[i]) / (hi[i] - lo[i]) for i in free]
 
     def to_x(u):

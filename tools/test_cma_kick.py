@@ -163,5 +163,24 @@ class BallJitter(unittest.TestCase):
             self.assertGreater(sd, 0.003)
 
 
+
+class FreeIndices(unittest.TestCase):
+    NAMES = ["a", "b", "c", "run_up_time"]
+
+    def test_without_free_every_gene_is_searched(self):
+        self.assertEqual(cma_kick.free_indices(self.NAMES, None, ["run_up_time"]), [0, 1, 2, 3])
+
+    def test_param_genes_are_searched_with_free(self):
+        self.assertEqual(cma_kick.free_indices(self.NAMES, "c,a", ["run_up_time"]), [2, 0, 3])
+
+    def test_a_param_gene_named_in_free_is_not_doubled(self):
+        self.assertEqual(cma_kick.free_indices(self.NAMES, "run_up_time,b", ["run_up_time"]), [3, 1])
+
+    def test_an_unknown_name_says_which(self):
+        with self.assertRaises(SystemExit) as e:
+            cma_kick.free_indices(self.NAMES, "a,nope", [])
+        self.assertIn("nope", str(e.exception))
+
+
 if __name__ == "__main__":
     unittest.main()
