@@ -127,7 +127,7 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
         return;
     }
     // listing 3.1's players: ours are 11 (passer) and 6 (kicker); the
-    // definition moves the passer by (-0.1, -0.2) from its base beside the
+    // definition moves the passer by (-0.3, -0.3) from its base beside the
     // ball (-0.3, 0) and the kicker by (-0.5, 0.25) from (-2.6, -1.6)
     let decl = fixture("listing-3.1-declaration.xml");
     let def = fixture("kickoff-definition.xml");
@@ -168,7 +168,7 @@ async fn a_kickoff_trial_with_a_hand_written_definition_reports_eq_4_2() {
         // over 20 attempts, 2026-12-13), and in this test's debug build the
         // kicker was seen up to 0.26 m behind it (not yet explained).
         for (unum, want, base) in [
-            (11, (-0.4, -0.2), (-0.3, 0.0)),
+            (11, (-0.6, -0.3), (-0.3, 0.0)),
             (6, (-3.1, -1.35), (-2.6, -1.6)),
         ] {
             let (x, y) = at(unum);

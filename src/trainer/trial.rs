@@ -842,7 +842,7 @@ mod tests {
         let (s0, b0) = beams(&zero);
         let (s1, b1) = beams(&hand);
         // of the declared players, unum 11 is the passer: beside the ball at
-        // its base (-0.3, 0), then with the hand-written delta (-0.1, -0.2);
+        // its base (-0.3, 0), then with the hand-written delta (-0.3, -0.3);
         // unum 6 the kicker (in a match it would be unum 10, whose place is
         // nearer), at (-2.6, -1.6), then + (-0.5, 0.25)
         assert_eq!((s0.players[0].unum, s0.players[1].unum), (11, 6));
@@ -850,7 +850,7 @@ mod tests {
             b.is_some_and(|(bx, by)| (bx - x).abs() < 1e-6 && (by - y).abs() < 1e-6)
         };
         assert!(near(b0[0], -0.3, 0.0), "{b0:?}");
-        assert!(near(b1[0], -0.4, -0.2), "{b1:?}");
+        assert!(near(b1[0], -0.6, -0.3), "{b1:?}");
         assert!(near(b0[1], -2.6, -1.6), "{b0:?}");
         assert!(near(b1[1], -3.1, -1.35), "{b1:?}");
         // the opponents run no setplay: the same beam whatever the values
