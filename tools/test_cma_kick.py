@@ -163,7 +163,6 @@ class BallJitter(unittest.TestCase):
             self.assertGreater(sd, 0.003)
 
 
-
 class FreeIndices(unittest.TestCase):
     NAMES = ["a", "b", "c", "run_up_time"]
 

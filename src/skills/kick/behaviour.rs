@@ -444,7 +444,7 @@ fn leg_joints() -> impl Iterator<Item = crate::protocol::JointId> {
 /// fell started from the same state as the others and stubbed the kicking
 /// toe at the strike's start, the lowest points showed it.
 fn log_body(world: &World, targets: Option<&Joints<Option<f64>>>, what: &'static str) {
-    let up = world.body.orientation.rotation().column(2).z;
+    let r = world.body.orientation.rotation();
     let deg = |v: f64| (v.to_degrees() * 10.0).round() / 10.0;
     let measured: Vec<f64> = leg_joints().map(|j| deg(world.body.joints[j])).collect();
     let wanted: Option<Vec<f64>> =
@@ -458,7 +458,7 @@ fn log_body(world: &World, targets: Option<&Joints<Option<f64>>>, what: &'static
         .collect();
     // each sole's lowest hull point under the torso, m (the kicking toe's
     // clearance over the support sole)
-    let up_torso = world.body.orientation.rotation().transpose() * Vector3::z();
+    let up_torso = r.transpose() * Vector3::z();
     let mut low = [f64::NEG_INFINITY; 2];
     crate::world::kinematics::for_each_hull_point(&world.body.model, &world.body.poses, |b, p| {
         let i = match b {
@@ -471,7 +471,7 @@ fn log_body(world: &World, targets: Option<&Joints<Option<f64>>>, what: &'static
     tracing::debug!(
         time = world.time.unwrap_or(0.0),
         low = ?[(low[0] * 1e4).round() / 1e4, (low[1] * 1e4).round() / 1e4],
-        tilt_deg = deg(up.clamp(-1.0, 1.0).acos()),
+        tilt_deg = deg(up_torso.z.clamp(-1.0, 1.0).acos()),
         gyro = ?[deg(g.x), deg(g.y), deg(g.z)],
         forces = ?forces,
         legs = ?measured,
