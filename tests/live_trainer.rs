@@ -299,3 +299,49 @@ async fn the_referee_kicks_off_both_halves_and_reports_the_score() {
     assert_eq!(report.team_left.as_deref(), Some("home"));
     assert_eq!(report.team_right.as_deref(), Some("away"));
 }
+
+/// `nao3d bench ball` (issue 7): the same throw goes much farther lofted
+/// than along the ground, the server's drag in the air being a fraction of
+/// its loss on the grass; the bench sees the throw's elevation.
+#[tokio::test]
+async fn a_lofted_throw_outruns_a_ground_throw() {
+    if !live() {
+        return;
+    }
+    use nao3d::trainer::ball_bench::BallBench;
+    use nao3d::trainer::bench::{measure_robot_bench, BenchRun};
+    use nao3d::trainer::cli::CommonArgs;
+    let bench = BallBench::new(&[10.0], &[0.0, 30.0], 1);
+    let common = CommonArgs {
+        json: true,
+        data: common::crate_dir(),
+        server_binary: None,
+    };
+    let run = BenchRun {
+        robot_type: nao3d::protocol::RobotType::new(0).unwrap(),
+        trials: bench.trials,
+        servers: 1,
+        common: &common,
+        plot: None,
+    };
+    let mut data = data();
+    data.order = Some(nao3d::strategy::Order::Stand);
+    let bar = indicatif::ProgressBar::hidden();
+    let report = measure_robot_bench(&bench, &run, &data.brains(), &bar)
+        .await
+        .expect("bench");
+    let row = |elevation: f64| {
+        report
+            .rows
+            .iter()
+            .find(|r| r.values[1] == elevation)
+            .map(|r| r.values.clone())
+            .expect("a row a throw")
+    };
+    let (ground, lofted) = (row(0.0), row(30.0));
+    assert!(ground[6] > 4.0 && ground[6] < 12.0, "{ground:?}");
+    assert!(ground[5] == 0.0 && ground[3].abs() < 5.0, "{ground:?}");
+    assert!((lofted[3] - 30.0).abs() < 8.0, "{lofted:?}");
+    assert!(lofted[5] > 3.0, "{lofted:?}");
+    assert!(lofted[6] > 1.15 * ground[6], "{ground:?} {lofted:?}");
+}

@@ -48,6 +48,9 @@ pub enum BenchKind {
     /// Approach the ball from 0.5 m behind it and kick: ball travel,
     /// direction error, time to contact, falls.
     Kick(super::kick_bench::KickArgs),
+    /// Throw the ball from rest at set speeds and elevations (no kick):
+    /// launch, carry and travel, what a kick's launch is worth.
+    Ball(super::ball_bench::BallArgs),
 }
 
 #[derive(Debug, Args)]
@@ -533,6 +536,7 @@ pub fn run_bench(a: BenchArgs) -> ExitCode {
         BenchKind::Walk(w) => super::walk_bench::run_walk(w),
         BenchKind::Getup(g) => super::getup_bench::run_getup(g),
         BenchKind::Kick(k) => super::kick_bench::run_kick(k),
+        BenchKind::Ball(b) => super::ball_bench::run_ball(b),
     }
 }
 

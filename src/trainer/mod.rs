@@ -3,6 +3,7 @@
 //! launcher, in-process players, kick-off trials and fitness (thesis eq.
 //! 4.2), benches, the referee, and their command line.
 
+pub mod ball_bench;
 pub mod bench;
 pub mod cli;
 pub mod declaration;

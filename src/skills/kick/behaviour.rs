@@ -503,6 +503,10 @@ fn log_body(
             &contact_speed::ground_direction(heading),
         );
         let parts = l.contributions(&world.body.joint_speeds);
+        // the toe edge's vertical speed (support sole frame): a rising toe
+        // lofts the ball without the glancing contact's loss
+        let rise = contact_speed::levers(model, q, support, &point, &Vector3::z())
+            .contributions(&world.body.joint_speeds);
         let round = |v: f64| (v * 100.0).round() / 100.0;
         let toe = body.kicking_point(&point);
         tracing::debug!(
@@ -512,6 +516,8 @@ fn log_body(
             speed = round(parts.iter().sum()),
             support_leg = round(parts[..6].iter().sum()),
             kicking_leg = round(parts[6..].iter().sum()),
+            rise = round(rise.iter().sum()),
+            rise_support_leg = round(rise[..6].iter().sum()),
             ceiling = round(l.ceiling(model)),
             by_joint = ?parts.map(round),
             "kicking toe"
