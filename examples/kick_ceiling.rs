@@ -3,6 +3,7 @@
 //!
 //!     cargo run --release --example kick_ceiling -- [TYPE ...]
 //!     cargo run --release --example kick_ceiling -- TYPE --around LEGS --radius DEG
+//!     cargo run --release --example kick_ceiling -- [TYPE ...] --elevation DEG
 //!
 //! For each type: the pose whose toe edge is at the ball's centre height
 //! with the highest ceiling (every leg joint at its top speed in its useful
@@ -12,7 +13,9 @@
 //! 1.8. With `--around`, a left-foot kick's contact pose (the twelve leg
 //! angles in degrees as the kick's debug trace prints them, `legs=[...]`:
 //! left hip yaw-pitch .. ankle roll, then the right's) is the start and
-//! every joint stays within `--radius` degrees of it.
+//! every joint stays within `--radius` degrees of it. With `--elevation`,
+//! the lofted kick's: the toe edge under the ball's centre where the
+//! contact's normal rises that far, and the speed counted along it.
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -25,10 +28,12 @@ use nao3d::world::robot_model::RobotModel;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: kick_ceiling [TYPE ...] | TYPE --around A1,..,A12 --radius DEG";
+    let usage =
+        "usage: kick_ceiling [TYPE ...] | TYPE --around A1,..,A12 --radius DEG [--elevation DEG]";
     let mut types = Vec::new();
     let mut around: Option<Vec<f64>> = None;
     let mut radius: f64 = 10.0;
+    let mut elevation: f64 = 0.0;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -46,6 +51,16 @@ fn main() -> ExitCode {
                     Some(v) if v.len() == 12 => around = Some(v),
                     _ => {
                         eprintln!("{usage}: --around takes twelve angles");
+                        return ExitCode::from(2);
+                    }
+                }
+                i += 2;
+            }
+            "--elevation" => {
+                match args.get(i + 1).and_then(|a| a.parse::<f64>().ok()) {
+                    Some(e) if (0.0..=60.0).contains(&e) => elevation = e,
+                    _ => {
+                        eprintln!("{usage}: --elevation takes 0..=60 degrees");
                         return ExitCode::from(2);
                     }
                 }
@@ -122,6 +137,7 @@ fn main() -> ExitCode {
                 support_counts,
                 max_heading: 0.6,
                 around: start.map(|q| (q, radius.to_radians())),
+                elevation: elevation.to_radians(),
                 restarts: if start.is_some() { 4 } else { 24 },
                 ..CeilingSearch::default()
             };

@@ -152,6 +152,24 @@ pub fn ground_direction(heading: f64) -> Vector3<f64> {
     Vector3::new(heading.cos(), heading.sin(), 0.0)
 }
 
+/// The unit direction `heading` rising `elevation` rad over the ground: a
+/// lofted kick's. The ball's travel is set by its launch elevation as much
+/// as by its speed (`nao3d bench ball`, session 12: the same launch goes
+/// about 25 % farther at 25-35 deg than at 5-10 deg), and a contact pushes
+/// the ball along its normal; a toe moving along that normal loses nothing
+/// of its speed to the loft.
+pub fn rising_direction(heading: f64, elevation: f64) -> Vector3<f64> {
+    let (s, c) = elevation.sin_cos();
+    Vector3::new(c * heading.cos(), c * heading.sin(), s)
+}
+
+/// The toe edge's height at which the contact's normal (the edge to the
+/// ball's centre) rises `elevation` rad: under the ball's centre by its
+/// radius times the sine.
+pub fn contact_height(elevation: f64) -> f64 {
+    BALL_CENTRE_HEIGHT - BALL_CENTRE_HEIGHT * elevation.sin()
+}
+
 /// The contact point's levers for the twelve leg joints ([`chain`]'s
 /// order): m of travel along `direction` (support sole frame) per rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,8 +279,11 @@ impl Levers {
 pub struct CeilingSearch {
     pub support: Side,
     /// The toe edge's height over the ground must be within this of
-    /// [`BALL_CENTRE_HEIGHT`], m.
+    /// [`contact_height`] of `elevation`, m.
     pub height_tolerance: f64,
+    /// The contact's normal and the counted speed's direction rise this
+    /// far over the ground, rad (0: a square hit at the ball's centre).
+    pub elevation: f64,
     /// The kick's direction (the kicking toe's heading, [`OnSupport::toe_heading`])
     /// may be this far either way from the support foot's, rad.
     pub max_heading: f64,
@@ -301,6 +322,7 @@ impl Default for CeilingSearch {
         CeilingSearch {
             support: Side::Right,
             height_tolerance: 0.005,
+            elevation: 0.0,
             max_heading: 0.5,
             max_torso_tilt: 0.45,
             com_margin: None,
@@ -339,7 +361,7 @@ pub struct CeilingPose {
 fn violation(model: &RobotModel, body: &OnSupport, s: &CeilingSearch) -> f64 {
     let kicking = s.support.other();
     let toe = body.kicking_point(&toe_edge(model, kicking));
-    let mut v = ((toe.z - BALL_CENTRE_HEIGHT).abs() - s.height_tolerance).max(0.0);
+    let mut v = ((toe.z - contact_height(s.elevation)).abs() - s.height_tolerance).max(0.0);
     let beside = toe.y * kicking.sign();
     v += (s.toe_beside.0 - beside).max(0.0) + (beside - s.toe_beside.1).max(0.0);
     let h = foot_size(model, kicking) * 0.5;
@@ -423,8 +445,14 @@ pub fn search_ceiling(model: &RobotModel, s: &CeilingSearch) -> Option<CeilingPo
                 v += ((q[j] - q0[j]).abs() - r).max(0.0);
             }
         }
-        let c = levers(model, &q, s.support, &point, &ground_direction(heading))
-            .run_in_ceiling(model, &q, &counted, s.run_in);
+        let c = levers(
+            model,
+            &q,
+            s.support,
+            &point,
+            &rising_direction(heading, s.elevation),
+        )
+        .run_in_ceiling(model, &q, &counted, s.run_in);
         (c - 200.0 * v, v)
     };
     let mut best: Option<(f64, [f64; 12])> = None;
@@ -471,7 +499,13 @@ pub fn search_ceiling(model: &RobotModel, s: &CeilingSearch) -> Option<CeilingPo
         let q = decode(&x);
         let body = OnSupport::new(model, &q, s.support);
         let heading = body.toe_heading();
-        let l = levers(model, &q, s.support, &point, &ground_direction(heading));
+        let l = levers(
+            model,
+            &q,
+            s.support,
+            &point,
+            &rising_direction(heading, s.elevation),
+        );
         CeilingPose {
             q,
             heading,
@@ -674,5 +708,50 @@ mod tests {
             );
         }
         assert!((p.toe.z - BALL_CENTRE_HEIGHT).abs() <= s.height_tolerance + 1e-9);
+    }
+
+    #[test]
+    fn a_lofted_contact_lies_under_the_centre_and_counts_along_its_normal() {
+        assert!((contact_height(0.0) - BALL_CENTRE_HEIGHT).abs() < 1e-12);
+        assert!(contact_height(std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        let e = 25f64.to_radians();
+        let d = rising_direction(0.3, e);
+        assert!((d.norm() - 1.0).abs() < 1e-12 && (d.z - e.sin()).abs() < 1e-12);
+        assert!((d.y.atan2(d.x) - 0.3).abs() < 1e-12);
+        let model = RobotModel::new(RobotType::new(1).expect("type 1"));
+        let s = CeilingSearch {
+            com_margin: None,
+            support_counts: false,
+            elevation: e,
+            restarts: 4,
+            steps: 1500,
+            ..CeilingSearch::default()
+        };
+        let p = search_ceiling(&model, &s).expect("a pose");
+        // the toe edge 1.8 cm under the ball's centre, not at it
+        assert!((p.toe.z - contact_height(e)).abs() <= s.height_tolerance + 1e-9);
+        assert!(p.toe.z < BALL_CENTRE_HEIGHT - 0.01);
+        // its levers are the ones along the rising normal
+        let point = toe_edge(&model, Side::Left);
+        let along = levers(
+            &model,
+            &p.q,
+            Side::Right,
+            &point,
+            &rising_direction(p.heading, e),
+        );
+        assert_eq!(along, p.levers);
+        let flat = levers(
+            &model,
+            &p.q,
+            Side::Right,
+            &point,
+            &ground_direction(p.heading),
+        );
+        assert!(along
+            .lever
+            .iter()
+            .zip(flat.lever.iter())
+            .any(|(a, f)| (a - f).abs() > 1e-3));
     }
 }
