@@ -11,6 +11,7 @@ params/kick.toml) and is scored by N kicks:
             + --foot-gain (0) * median foot speed at the kick (foot_mps)
             - FALL_PENALTY (--fall-penalty, 6 m) * falls / N
             - --dir-weight (0.1) * median |direction error|
+            - --loft-weight (0) * |median launch elevation - --loft-target (28 deg)|
 
 (the height term rewarded session 3's lofted kick; the launch speed is the
 kick's own, less noisy than the travel: live, travel ~ 1 s x launch speed.
@@ -33,6 +34,9 @@ import kick_long_gen as gen
 
 FALL_PENALTY = 6.0
 HEIGHT_GAIN = 5.0
+# the launch elevation (deg) that gives a launch speed its longest travel
+# on the live server (`nao3d bench ball`, docs/BENCHMARKS.md session 12)
+LOFT_TARGET = 28.0
 BALL = ["long_dist_to_ball", "long_rel_desired_pos_y", "long_kick_angle_deg"]
 BALL_X0, BALL_LO, BALL_HI = [0.11, 0.02, 0.0], [0.09, -0.08, -15.0], [0.2, 0.08, 30.0]
 
@@ -121,7 +125,8 @@ def make_data(root, folder, x, base=None, robot_type=0, kick_toml=None, kind="ch
 
 
 def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, dir_weight=0.1,
-          launch_gain=0.0, use_median=False, foot_gain=0.0, spread_weight=0.0):
+          launch_gain=0.0, use_median=False, foot_gain=0.0, spread_weight=0.0,
+          loft_weight=0.0, loft_target=LOFT_TARGET):
     rows = report["rows"]
     launch = [r["values"][7] for r in rows if len(r["values"]) > 7]
     travel = [r["values"][0] for r in rows]
@@ -141,6 +146,13 @@ def score(report, trials, height_gain=HEIGHT_GAIN, fall_penalty=FALL_PENALTY, di
     # driven kick with the ball's place scores lower than an even one
     if spread_weight and len(travel) > 1:
         f -= spread_weight * statistics.pstdev(travel)
+    # --loft-weight: the launch's elevation (the bench's
+    # launch_elevation_deg) toward the loft the ball's flight pays most for
+    # (`nao3d bench ball`: 25-35 deg), so that a search leaves the flat
+    # strikes' basin for the lofted one even where the travel first drops
+    elevation = column(report, "launch_elevation_deg")
+    if loft_weight and elevation:
+        f -= loft_weight * abs(statistics.median(elevation) - loft_target)
     return f, mean, falls, max(height, default=0.0)
 
 
@@ -303,6 +315,10 @@ def main():
     a.add_argument("--foot-gain", type=float, default=0.0,
                    help="score per m/s of the median foot speed at the kick (the bench's foot_mps: "
                         "with a large gain and no fall penalty, how fast the motion can swing the foot)")
+    a.add_argument("--loft-weight", type=float, default=0.0,
+                   help="score lost per degree of the median launch elevation off --loft-target")
+    a.add_argument("--loft-target", type=float, default=LOFT_TARGET,
+                   help="deg: the launch elevation --loft-weight pulls toward")
     a.add_argument("--dir-weight", type=float, default=0.1,
                    help="score lost per degree of median direction error")
     a.add_argument("--kind", default="chamber", choices=sorted(gen.KINDS),
@@ -342,7 +358,8 @@ def main():
         """score() of a bench report with this run's weights."""
         runs = len(kicks_of(args.kick)) * len(jitter_offsets(args.ball_jitter))
         return score(report, args.trials * runs, args.height_gain, args.fall_penalty, args.dir_weight,
-                     args.launch_gain, args.median, args.foot_gain, args.spread_weight)
+                     args.launch_gain, args.median, args.foot_gain, args.spread_weight,
+                     args.loft_weight, args.loft_target)
     if args.eval:
         x = json.loads(open(args.eval).read())
         out = run(nao3d, args, f"{args.out}/eval", x, base)

@@ -163,6 +163,27 @@ class BallJitter(unittest.TestCase):
             self.assertGreater(sd, 0.003)
 
 
+class Loft(unittest.TestCase):
+    COLUMNS = ["travel_m", "dir_err_deg", "dist_err_m", "contact_s", "fell", "max_ball_z_m",
+               "roll_s", "launch_mps", "foot_mps", "launch_elevation_deg", "wall_s"]
+
+    def report(self, elevations):
+        rows = [dict(values=[9.0, 0.0, None, 4.0, 0.0, 0.3, 5.0, 9.0, 4.0, e, 2.0])
+                for e in elevations]
+        return dict(columns=self.COLUMNS, rows=rows, settings=dict(median_abs_dir_err_deg=0.0))
+
+    def test_the_loft_term_pulls_the_median_elevation_to_its_target(self):
+        flat = self.report([8.0, 9.0, 10.0])
+        lofted = self.report([26.0, 27.0, 40.0])
+        kw = dict(height_gain=0.0, dir_weight=0.0, loft_weight=0.1, loft_target=28.0)
+        self.assertAlmostEqual(cma_kick.score(flat, 3, **kw)[0], 9.0 - 0.1 * 19.0)
+        self.assertAlmostEqual(cma_kick.score(lofted, 3, **kw)[0], 9.0 - 0.1 * 1.0)
+        # no weight, no term; a report without the column scores as before
+        self.assertAlmostEqual(cma_kick.score(flat, 3, height_gain=0.0, dir_weight=0.0)[0], 9.0)
+        old = dict(flat, columns=self.COLUMNS[:9] + ["wall_s"])
+        self.assertAlmostEqual(cma_kick.score(old, 3, **kw)[0], 9.0)
+
+
 class FreeIndices(unittest.TestCase):
     NAMES = ["a", "b", "c", "run_up_time"]
 

@@ -82,7 +82,7 @@ pub struct KickArgs {
 }
 
 /// The kick bench's columns (the runner appends `wall_s`).
-pub const KICK_COLUMNS: [&str; 9] = [
+pub const KICK_COLUMNS: [&str; 10] = [
     "travel_m",
     "dir_err_deg",
     "dist_err_m",
@@ -92,6 +92,7 @@ pub const KICK_COLUMNS: [&str; 9] = [
     "roll_s",
     "launch_mps",
     "foot_mps",
+    "launch_elevation_deg",
 ];
 
 /// The ball's speed between two samples from which on it counts as kicked
@@ -125,6 +126,11 @@ pub struct KickTrack {
     pub max_ball_z: f64,
     /// The ball's peak speed in the trial, m/s.
     pub launch_speed: f64,
+    /// The elevation over the ground of the ball's motion in that peak
+    /// interval, degrees: with the speed it sets the travel (`nao3d bench
+    /// ball`: the same launch goes about a quarter farther at 25-35 deg
+    /// than at 5-10 deg).
+    pub launch_elevation: f64,
     /// The previous sample's time and ball centre (for the launch speed).
     previous: Option<(f64, [f64; 3])>,
     /// The fastest foot's speed, m/s, in the sample interval in which the
@@ -155,6 +161,7 @@ impl KickTrack {
             fell: false,
             max_ball_z: 0.0,
             launch_speed: 0.0,
+            launch_elevation: f64::NAN,
             previous: None,
             foot_speed: 0.0,
             previous_feet: None,
@@ -198,9 +205,13 @@ impl KickTrack {
         }
         if let Some((tp, p)) = self.previous {
             if time > tp {
-                let d = (ball[0] - p[0]).hypot(ball[1] - p[1]).hypot(ball[2] - p[2]);
-                let v = d / (time - tp);
-                self.launch_speed = self.launch_speed.max(v);
+                let ground = (ball[0] - p[0]).hypot(ball[1] - p[1]);
+                let rise = ball[2] - p[2];
+                let v = ground.hypot(rise) / (time - tp);
+                if v > self.launch_speed {
+                    self.launch_speed = v;
+                    self.launch_elevation = rise.atan2(ground).to_degrees();
+                }
                 if !self.kicked && v > KICK_SPEED {
                     self.kicked = true;
                     self.foot_speed = self.recent_foot.iter().copied().fold(0.0, f64::max);
@@ -309,6 +320,7 @@ impl RobotTrack for KickTrack {
             self.roll.unwrap_or(f64::NAN),
             self.launch_speed,
             self.foot_speed,
+            self.launch_elevation,
         ]
     }
 }
@@ -386,6 +398,7 @@ impl RobotBench for KickBench {
             "median_contact_s": median(col(3)),
             "falls": col(4).sum::<f64>(),
             "median_launch_mps": median(col(7)),
+            "median_launch_elevation_deg": median(col(9)),
             "median_foot_mps": median(col(8)),
         })
     }
@@ -435,7 +448,8 @@ impl RobotBench for KickBench {
         let f = |k: &str| s[k].as_f64().map_or("-".to_owned(), |v| format!("{v:.2}"));
         Some(format!(
             "type {} {}: mean travel {} m, median {} m, median |direction error| {} deg, \
-             median |distance error| {} m, median contact {} s, falls {}, median launch {} m/s, \
+             median |distance error| {} m, median contact {} s, falls {}, median launch {} m/s \
+             at {} deg, \
              median foot speed at the kick {} m/s",
             self.robot_type,
             s["kick"].as_str().unwrap_or("?"),
@@ -446,6 +460,7 @@ impl RobotBench for KickBench {
             f("median_contact_s"),
             f("falls"),
             f("median_launch_mps"),
+            f("median_launch_elevation_deg"),
             f("median_foot_mps"),
         ))
     }
@@ -542,6 +557,14 @@ mod tests {
         // 0.007 m along y in the 0.04 s step that crosses the contact
         let step = 0.1f64.hypot(0.007).hypot(0.294 - BALL_Z) / 0.04;
         assert!((t.launch_speed - step).abs() < 1e-6, "{}", t.launch_speed);
+        // that step rose 0.252 m over 0.1 m of ground
+        let up = (0.294 - BALL_Z).atan2(0.1f64.hypot(0.007)).to_degrees();
+        assert!(
+            (t.launch_elevation - up).abs() < 1e-6,
+            "{}",
+            t.launch_elevation
+        );
+        assert_eq!(row[9], t.launch_elevation);
     }
 
     #[test]
@@ -560,6 +583,7 @@ mod tests {
         assert_eq!(t.direction_error(0.0), None);
         assert!(t.values()[3].is_nan());
         assert_eq!(t.launch_speed, 0.0);
+        assert!(t.launch_elevation.is_nan());
     }
 
     /// The launch speed is the kick's, not an approach's nudge before it.
@@ -583,6 +607,8 @@ mod tests {
         }
         assert!((t.contact.unwrap() - 0.04).abs() < 1e-9, "{:?}", t.contact);
         assert!((t.launch_speed - 3.0).abs() < 1e-9, "{}", t.launch_speed);
+        // along the ground
+        assert!(t.launch_elevation.abs() < 1e-9, "{}", t.launch_elevation);
     }
 
     /// The foot speed is the kicking foot's in the kick's interval and the
