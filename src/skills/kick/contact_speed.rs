@@ -435,6 +435,16 @@ pub fn search_ceiling(model: &RobotModel, s: &CeilingSearch) -> Option<CeilingPo
         }
         q
     };
+    // the levers along the kick: its heading, rising the contact's elevation
+    let along_kick = |q: &Joints<f64>, heading: f64| {
+        levers(
+            model,
+            q,
+            s.support,
+            &point,
+            &rising_direction(heading, s.elevation),
+        )
+    };
     let fitness = |x: &[f64; 12]| -> (f64, f64) {
         let q = decode(x);
         let body = OnSupport::new(model, &q, s.support);
@@ -445,14 +455,7 @@ pub fn search_ceiling(model: &RobotModel, s: &CeilingSearch) -> Option<CeilingPo
                 v += ((q[j] - q0[j]).abs() - r).max(0.0);
             }
         }
-        let c = levers(
-            model,
-            &q,
-            s.support,
-            &point,
-            &rising_direction(heading, s.elevation),
-        )
-        .run_in_ceiling(model, &q, &counted, s.run_in);
+        let c = along_kick(&q, heading).run_in_ceiling(model, &q, &counted, s.run_in);
         (c - 200.0 * v, v)
     };
     let mut best: Option<(f64, [f64; 12])> = None;
@@ -499,13 +502,7 @@ pub fn search_ceiling(model: &RobotModel, s: &CeilingSearch) -> Option<CeilingPo
         let q = decode(&x);
         let body = OnSupport::new(model, &q, s.support);
         let heading = body.toe_heading();
-        let l = levers(
-            model,
-            &q,
-            s.support,
-            &point,
-            &rising_direction(heading, s.elevation),
-        );
+        let l = along_kick(&q, heading);
         CeilingPose {
             q,
             heading,
