@@ -168,11 +168,12 @@ def column(report, key):
 
 
 def speeds(report):
-    """The median launch and foot speeds (m/s) of a bench report's kicks
-    (its launch_mps and foot_mps columns; None without them): logged with
-    each sample, so a search's fastest strike can be read off its log."""
+    """The median launch and foot speeds (m/s) and launch elevation (deg)
+    of a bench report's kicks (its launch_mps, foot_mps and
+    launch_elevation_deg columns; None without them): logged with each
+    sample, so a search's fastest strike can be read off its log."""
     out = {}
-    for key in ("launch_mps", "foot_mps"):
+    for key in ("launch_mps", "foot_mps", "launch_elevation_deg"):
         vals = column(report, key)
         out[key] = statistics.median(vals) if vals else None
     return out

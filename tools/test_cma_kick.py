@@ -97,12 +97,19 @@ class Speeds(unittest.TestCase):
         s = cma_kick.speeds(dict(columns=self.COLUMNS, rows=rows))
         self.assertAlmostEqual(s["launch_mps"], 7.9)
         self.assertAlmostEqual(s["foot_mps"], 4.1)
+        # a report from before the elevation column
+        self.assertIsNone(s["launch_elevation_deg"])
+        cols = self.COLUMNS[:9] + ["launch_elevation_deg", "wall_s"]
+        rows = [dict(values=[8.0, 1.0, None, 4.0, 0.0, 0.3, 5.0, 8.0, 4.0, e, 2.0])
+                for e in (12.0, 30.0, 25.0)]
+        self.assertAlmostEqual(cma_kick.speeds(dict(columns=cols, rows=rows))["launch_elevation_deg"],
+                               25.0)
 
     def test_a_report_without_the_columns_or_rows_gives_none(self):
+        none = dict(launch_mps=None, foot_mps=None, launch_elevation_deg=None)
         self.assertEqual(cma_kick.speeds(dict(columns=["travel_m"], rows=[dict(values=[8.0])])),
-                         dict(launch_mps=None, foot_mps=None))
-        self.assertEqual(cma_kick.speeds(dict(columns=self.COLUMNS, rows=[])),
-                         dict(launch_mps=None, foot_mps=None))
+                         none)
+        self.assertEqual(cma_kick.speeds(dict(columns=self.COLUMNS, rows=[])), none)
 
 
 class BallJitter(unittest.TestCase):
