@@ -22,7 +22,7 @@ use super::bench::{
     load_player_data, run_robot_bench, BenchReport, BenchRow, BenchRun, RobotBench, RobotTrack,
 };
 use super::cli::CommonArgs;
-use super::kick_bench::KickTrack;
+use super::kick_bench::{KickTrack, BALL_Z};
 use super::monitor::{AgentPose, PlayMode, Snapshot, TrainerCommand};
 use crate::protocol::RobotType;
 use crate::strategy::Order;
@@ -31,8 +31,6 @@ use crate::strategy::Order;
 /// the middle, so that 28 m of field lie ahead of it along +x and it passes
 /// clear of the bench robot's kick-off place and of the goal.
 pub const THROW_FROM: [f64; 2] = [-13.0, -7.0];
-/// Ball centre height at rest, m (its radius).
-const BALL_Z: f64 = 0.042;
 /// Height over the resting centre above which the ball counts as in the
 /// air, and under which, after that, it has come down, m.
 /// The 0.04 s samples can miss the touch-down of a bounce: a ball that
@@ -79,16 +77,15 @@ pub fn throw_velocity(speed: f64, elevation_deg: f64) -> [f64; 3] {
 }
 
 /// One throw, followed from the monitor: the kick bench's track for the
-/// travel, rest and launch speed, and what only a throw asks: the launch's
-/// elevation and the carry.
+/// travel, rest and launch (speed and elevation), and what only a throw
+/// asks: the carry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BallTrack {
     set_speed: f64,
     set_elevation: f64,
     kick: KickTrack,
-    previous: Option<(f64, [f64; 3])>,
-    /// The fastest sample interval's speed and its elevation (deg).
-    fastest: (f64, f64),
+    /// The previous sample's ball centre.
+    previous: Option<[f64; 3]>,
     airborne: bool,
     /// The centre went down between the last two samples.
     descending: bool,
@@ -104,7 +101,6 @@ impl BallTrack {
             set_elevation,
             kick: KickTrack::new(start, 0.0, None, TIMEOUT),
             previous: None,
-            fastest: (0.0, f64::NAN),
             airborne: false,
             descending: false,
             carry: None,
@@ -115,16 +111,6 @@ impl BallTrack {
     /// Takes one sample: game time and ball centre. Returns whether the
     /// throw is over (the ball at rest, or the time limit).
     pub fn sample(&mut self, time: f64, ball: [f64; 3]) -> bool {
-        if let Some((tp, p)) = self.previous {
-            if time > tp {
-                let d = [ball[0] - p[0], ball[1] - p[1], ball[2] - p[2]];
-                let ground = d[0].hypot(d[1]);
-                let v = ground.hypot(d[2]) / (time - tp);
-                if v > self.fastest.0 {
-                    self.fastest = (v, d[2].atan2(ground).to_degrees());
-                }
-            }
-        }
         let up = ball[2] - BALL_Z;
         if self.carry.is_none() {
             let ground = |b: [f64; 3]| (b[0] - self.start[0]).hypot(b[1] - self.start[1]);
@@ -134,7 +120,7 @@ impl BallTrack {
             if self.airborne {
                 if up < LANDED {
                     self.carry = Some(ground(ball));
-                } else if let Some((_, p)) = self.previous.filter(|_| self.descending) {
+                } else if let Some(p) = self.previous.filter(|_| self.descending) {
                     // a bounce between two samples: the ball was coming
                     // down and now rises; it landed about where it was
                     if ball[2] > p[2] {
@@ -143,8 +129,8 @@ impl BallTrack {
                 }
             }
         }
-        self.descending = self.previous.is_some_and(|(_, p)| ball[2] < p[2]);
-        self.previous = Some((time, ball));
+        self.descending = self.previous.is_some_and(|p| ball[2] < p[2]);
+        self.previous = Some(ball);
         // the torso is not the bench's business here: never "fallen"
         self.kick.sample(time, ball, 1.0)
     }
@@ -168,7 +154,7 @@ impl RobotTrack for BallTrack {
             self.set_speed,
             self.set_elevation,
             self.kick.launch_speed,
-            self.fastest.1,
+            self.kick.launch_elevation,
             self.kick.max_ball_z,
             // a ball that never left the ground carries nothing
             self.carry.unwrap_or(0.0),

@@ -53,7 +53,7 @@ pub const DIRECTION_MIN_TRAVEL: f64 = 0.3;
 /// After the contact the ball has this long to come to rest, game s.
 pub const ROLL_LIMIT: f64 = 20.0;
 /// Ball centre height at rest, m (its radius).
-const BALL_Z: f64 = 0.042;
+pub const BALL_Z: f64 = 0.042;
 /// How far back from the field centre the ball starts, along the kick
 /// direction, m.
 const START_BACK: f64 = 9.0;
