@@ -61,6 +61,8 @@ fn simulate(
     let at = |q: &Joints<f64>| OnSupport::new(model, q, Side::Right).kicking_point(&point);
     let mut out = Vec::new();
     let mut time = 0.0;
+    // the toe at q: each step's end is the next step's start
+    let mut p = at(&q);
     while time <= until + 1e-9 {
         let mut next = q;
         for (j, goal) in joints.iter().zip(to) {
@@ -70,13 +72,14 @@ fn simulate(
             let most = model.max_joint_speed(*j) * step;
             next[*j] = q[*j] + (goal - q[*j]).clamp(-most, most);
         }
-        let (p, n) = (at(&q), at(&next));
+        let n = at(&next);
         out.push(Sample {
             time,
             p,
             v: (n - p) / step,
         });
         q = next;
+        p = n;
         time += step;
     }
     out
