@@ -495,17 +495,13 @@ fn log_body(
         let point = contact_speed::toe_edge(model, k);
         let body = contact_speed::OnSupport::new(model, q, support);
         let heading = body.toe_heading();
-        let l = contact_speed::levers(
-            model,
-            q,
-            support,
-            &point,
-            &contact_speed::ground_direction(heading),
-        );
+        let jacobian = contact_speed::point_jacobian(model, q, support, &point);
+        let l = jacobian.along(&contact_speed::ground_direction(heading));
         let parts = l.contributions(&world.body.joint_speeds);
         // the toe edge's vertical speed (support sole frame): a rising toe
         // lofts the ball without the glancing contact's loss
-        let rise = contact_speed::levers(model, q, support, &point, &Vector3::z())
+        let rise = jacobian
+            .along(&Vector3::z())
             .contributions(&world.body.joint_speeds);
         let round = |v: f64| (v * 100.0).round() / 100.0;
         let toe = body.kicking_point(&point);

@@ -178,9 +178,50 @@ pub struct Levers {
     pub lever: [f64; 12],
 }
 
-/// The levers of `point` (kicking foot frame) along `direction` at `q`, by
-/// central differences of the forward kinematics (the chain's own
-/// derivative, free of any model of the joint axes' directions).
+/// How `point` (kicking foot frame) moves in the support sole's frame per
+/// rad of each of the twelve leg joints ([`chain`]'s order) at `q`, m/rad:
+/// the chain's Jacobian by central differences of the forward kinematics
+/// (its own derivative, free of any model of the joint axes' directions).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointJacobian {
+    pub joints: [JointId; 12],
+    pub columns: [Vector3<f64>; 12],
+}
+
+/// The [`PointJacobian`] of `point` at `q`.
+pub fn point_jacobian(
+    model: &RobotModel,
+    q: &Joints<f64>,
+    support: Side,
+    point: &Vector3<f64>,
+) -> PointJacobian {
+    const H: f64 = 1e-6;
+    let joints = chain(support);
+    let mut columns = [Vector3::zeros(); 12];
+    for (c, &j) in columns.iter_mut().zip(joints.iter()) {
+        let mut a = *q;
+        let mut b = *q;
+        a[j] += H;
+        b[j] -= H;
+        let pa = point_in_sole(model, &a, support, point);
+        let pb = point_in_sole(model, &b, support, point);
+        *c = (pa - pb) / (2.0 * H);
+    }
+    PointJacobian { joints, columns }
+}
+
+impl PointJacobian {
+    /// The levers along `direction` (support sole frame).
+    pub fn along(&self, direction: &Vector3<f64>) -> Levers {
+        Levers {
+            joints: self.joints,
+            lever: self.columns.map(|c| c.dot(direction)),
+        }
+    }
+}
+
+/// The levers of `point` (kicking foot frame) along `direction` at `q`
+/// ([`PointJacobian::along`]).
 pub fn levers(
     model: &RobotModel,
     q: &Joints<f64>,
@@ -188,19 +229,7 @@ pub fn levers(
     point: &Vector3<f64>,
     direction: &Vector3<f64>,
 ) -> Levers {
-    const H: f64 = 1e-6;
-    let joints = chain(support);
-    let mut lever = [0.0; 12];
-    for (l, &j) in lever.iter_mut().zip(joints.iter()) {
-        let mut a = *q;
-        let mut b = *q;
-        a[j] += H;
-        b[j] -= H;
-        let pa = point_in_sole(model, &a, support, point);
-        let pb = point_in_sole(model, &b, support, point);
-        *l = (pa - pb).dot(direction) / (2.0 * H);
-    }
-    Levers { joints, lever }
+    point_jacobian(model, q, support, point).along(direction)
 }
 
 impl Levers {
