@@ -316,6 +316,7 @@ async fn a_lofted_throw_outruns_a_ground_throw() {
         json: true,
         data: common::crate_dir(),
         server_binary: None,
+        monitor_step: None,
     };
     let run = BenchRun {
         robot_type: nao3d::protocol::RobotType::new(0).unwrap(),

@@ -430,10 +430,11 @@ pub fn bench_player(robot_type: RobotType) -> PlayerSpec {
 }
 
 /// The local servers a bench starts (the default job settings, with the
-/// binary the command line names).
+/// binary and the monitor step the command line names).
 pub fn bench_servers(common: &CommonArgs) -> ServerSettings {
     ServerSettings {
         binary: common.server_binary.clone(),
+        monitor_step: common.monitor_step,
         ..ServerSettings::default()
     }
 }
@@ -673,6 +674,7 @@ pub(crate) mod tests {
             ball: None,
             agents: vec![a],
             feet: Vec::new(),
+            toes: Vec::new(),
             new_fouls: Vec::new(),
         };
         (s, a)

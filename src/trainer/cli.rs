@@ -64,10 +64,6 @@ pub struct KickoffArgs {
     /// Override the declaration's MaxTime (game seconds).
     #[arg(long)]
     pub max_time: Option<f64>,
-    /// Seconds between monitor updates (the server's $monitorStep, 0.04 by
-    /// default): larger is cheaper, but samples the ball height h coarser.
-    #[arg(long)]
-    pub monitor_step: Option<f64>,
 }
 
 /// Options every trainer command shares.
@@ -82,6 +78,20 @@ pub struct CommonArgs {
     /// The rcssserver3d binary (default: rcssserver3d on the PATH).
     #[arg(long)]
     pub server_binary: Option<PathBuf>,
+    /// Seconds between monitor updates (the server's $monitorStep, 0.04 by
+    /// default, 0.02..1): larger is cheaper but samples the ball coarser;
+    /// 0.02 sees every physics step (a kick's contact, say).
+    #[arg(long, value_parser = monitor_step)]
+    pub monitor_step: Option<f64>,
+}
+
+/// `--monitor-step`'s value: within 0.02..1 s (a physics step at most
+/// once a cycle, at least once a second).
+fn monitor_step(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.02..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("{s}: must be within 0.02..1 s")),
+    }
 }
 
 /// A current-thread runtime (as the player uses), or `None` after logging
@@ -135,10 +145,7 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         spec.max_time = t;
     }
     spec.server.binary = a.common.server_binary.clone();
-    if let Some(step) = a.monitor_step {
-        if !(0.02..=1.0).contains(&step) {
-            return Err("--monitor-step must be within 0.02..1 s".into());
-        }
+    if let Some(step) = a.common.monitor_step {
         spec.server.monitor_step = Some(step);
         // the settle wait counts updates: keep it at about 1 s of game time
         spec.settle_updates = (1.0 / step).ceil() as u32;
@@ -323,5 +330,24 @@ mod tests {
         }
         let e = Cli::try_parse_from(["trial", "walk", "--definition", "d", "--bogus"]);
         assert!(e.is_err());
+    }
+
+    /// `--monitor-step` is every command's (a bench's too) and refuses a
+    /// step the server cannot keep (under a cycle) or a non-number.
+    #[test]
+    fn the_monitor_step_is_checked() {
+        let parse = |v: &str| {
+            Cli::try_parse_from(["trial", "kickoff", "--definition", "d", "--monitor-step", v]).map(
+                |c| match c.what {
+                    TrialKind::Kickoff(a) => a.common.monitor_step,
+                    TrialKind::Walk(a) => a.common.monitor_step,
+                },
+            )
+        };
+        assert_eq!(parse("0.02").ok(), Some(Some(0.02)));
+        assert_eq!(parse("0.5").ok(), Some(Some(0.5)));
+        for bad in ["0.01", "2", "nan", "fast"] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
     }
 }

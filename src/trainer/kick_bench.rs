@@ -296,6 +296,7 @@ impl RobotTrack for KickTrack {
                 .iter()
                 .map(|(left, f)| (*left, [f.x, f.y, f.z]))
                 .collect::<Vec<_>>(),
+            toes = ?s.toes.iter().map(|(_, f)| [f.x, f.y, f.z]).collect::<Vec<_>>(),
             "kick bench"
         );
         let feet: Vec<[f64; 3]> = s.feet.iter().map(|(_, f)| [f.x, f.y, f.z]).collect();

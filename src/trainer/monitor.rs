@@ -30,7 +30,7 @@ use tokio::sync::mpsc;
 use tokio_util::codec::Framed;
 use tracing::{debug, warn};
 
-use super::scene::{Cursor, SceneError, SceneGraph};
+use super::scene::{self, Cursor, SceneError, SceneGraph};
 use crate::agent::connection::codec;
 use crate::protocol::number::{parse_f64, parse_u32};
 use crate::protocol::Side;
@@ -160,6 +160,9 @@ pub struct Snapshot {
     /// Every robot's foot body centres, global, m, and whether each is a
     /// left foot (for skill benches with one robot: the kick's foot speed).
     pub feet: Vec<(bool, Vector3<f64>)>,
+    /// The same feet's toe edges ([`scene::TOE_EDGE`]), global, m: what a
+    /// kick meets the ball with, as the server moves it.
+    pub toes: Vec<(bool, Vector3<f64>)>,
     /// Fouls first reported by this message.
     pub new_fouls: Vec<Foul>,
 }
@@ -343,6 +346,7 @@ impl MonitorState {
             ball: self.scene.ball(),
             agents,
             feet: self.scene.feet(),
+            toes: self.scene.foot_points(Vector3::from(scene::TOE_EDGE)),
             new_fouls,
         }
     }

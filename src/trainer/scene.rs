@@ -34,6 +34,12 @@ pub const BALL_MESH: &[u8] = b"models/soccerball.obj";
 /// loaded directly under its foot body's transform.
 pub const FOOT_MESHES: [&[u8]; 2] = [b"models/lfoot.obj", b"models/rfoot.obj"];
 
+/// The middle of a foot box's front lower edge in its body frame, m
+/// (`naoleg.rsg`: the box is 0.08 x 0.16 x 0.02 m, its length along y;
+/// type 4's feet are shorter and carry a toe body, so there it is 1.8 cm
+/// past the foot's front).
+pub const TOE_EDGE: [f64; 3] = [0.0, 0.08, -0.01];
+
 /// Why an update could not be applied.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SceneError {
@@ -497,6 +503,24 @@ impl SceneGraph {
             .collect()
     }
 
+    /// Every foot body's point `local` (its body frame: x right, y
+    /// forward, z up, m) in global coordinates, and whether it is a left
+    /// foot: with [`TOE_EDGE`], where the front edge of the sole is, the
+    /// part of a kick that meets the ball.
+    pub fn foot_points(&self, local: Vector3<f64>) -> Vec<(bool, Vector3<f64>)> {
+        if !self.valid {
+            return Vec::new();
+        }
+        self.feet
+            .iter()
+            .filter_map(|&(node, left)| {
+                let m = self.world(node)?;
+                let p = m * nalgebra::Vector4::new(local.x, local.y, local.z, 1.0);
+                Some((left, p.xyz()))
+            })
+            .collect()
+    }
+
     /// The torsos found by the last full update.
     pub fn torsos(&self) -> &[TorsoRef] {
         if self.valid {
@@ -547,6 +571,26 @@ mod tests {
         assert_eq!(feet[1], (false, Vector3::new(1.1, 1.95, 0.02)));
         g.invalidate();
         assert!(g.feet().is_empty());
+    }
+
+    /// A foot's point goes through its body's rotation: a foot turned a
+    /// quarter turn (its forward y along global -x) has its toe edge
+    /// 8 cm toward -x of its centre and 1 cm under it.
+    #[test]
+    fn foot_points_follow_the_foot_rotation() {
+        let full = b"((nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)\
+(nd TRF (SLT 0 1 0 0 -1 0 0 0 0 0 1 0 0.5 0.2 0.02 1)(nd StaticMesh (load models/rfoot.obj)))))";
+        let mut g = SceneGraph::new();
+        g.apply_full(&mut Cursor::new(full)).unwrap();
+        let toe = g.foot_points(Vector3::from(TOE_EDGE));
+        assert_eq!(toe.len(), 1);
+        assert!(!toe[0].0);
+        assert!(
+            (toe[0].1 - Vector3::new(0.42, 0.2, 0.01)).norm() < 1e-12,
+            "{toe:?}"
+        );
+        g.invalidate();
+        assert!(g.foot_points(Vector3::from(TOE_EDGE)).is_empty());
     }
 
     #[test]

@@ -572,6 +572,7 @@ mod tests {
                     json: false,
                     data: ".".into(),
                     server_binary: None,
+                    monitor_step: None,
                 },
             },
             dir: [1.0, 0.0],
