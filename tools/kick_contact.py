@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Where a kick's toe meets the ball, from the server's own positions
+(dev tool for issue 7).
+
+    RUST_LOG=nao3d::trainer::kick_bench=debug nao3d bench kick --type T \\
+        --kick long --trials N --monitor-step 0.02 2> trace.txt
+    tools/kick_contact.py trace.txt
+
+With a 0.02 s monitor step the kick bench's debug trace has the ball and
+every toe edge once a physics step. For each kick (each time the resting
+ball starts to move) this prints one line: the contact state (the last
+state before the ball moved: the server found the overlap there and
+resolved it in the next step), the kicking toe there relative to the
+ball's centre (m: along the ball's launch heading, across it, up), the
+toe's velocity over the step into that state (what the server's bounce
+sees) and over the step after it, the launch (m/s, elevation deg), and
+launch / (toe velocity . launch direction): about 1.8-1.9 for the NAO's
+foot (the ball's bounce 0.8, the foot many times the ball's mass).
+"""
+import math
+import re
+import sys
+
+STEP = 0.02
+MOVED = 1e-4  # m: the ball has moved
+KICKED = 1.0  # m/s: a kick, not the ball settling (the kick bench's KICK_SPEED)
+
+
+def vec(text, name):
+    m = re.search(name + r"=\[([^\[\]]*)\]", text)
+    return [float(x) for x in m.group(1).split(",")] if m else None
+
+
+def rows(lines):
+    """(time, ball, [toe, ...]) for each kick bench trace line."""
+    out = []
+    for line in lines:
+        if "kick bench" not in line or "toes=" not in line:
+            continue
+        t = re.search(r"time=([-\d.e]+)", line)
+        ball = vec(line, "ball")
+        toes = re.search(r"toes=\[(.*)\]", line)
+        if not (t and ball and toes):
+            continue
+        pts = [[float(x) for x in g.split(",")] for g in re.findall(r"\[([^\[\]]*)\]", toes.group(1))]
+        out.append((float(t.group(1)), ball, pts))
+    return out
+
+
+def sub(a, b):
+    return [x - y for x, y in zip(a, b)]
+
+
+def dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def norm(a):
+    return math.sqrt(dot(a, a))
+
+
+def contacts(samples):
+    """One dict per kick: the ball at rest, then moving."""
+    found = []
+    for i in range(2, len(samples) - 1):
+        t, ball, toes = samples[i]
+        tn, ball_n, toes_n = samples[i + 1]
+        tp, ball_p, toes_p = samples[i - 1]
+        if norm(sub(ball, ball_p)) > MOVED or norm(sub(ball_n, ball)) <= MOVED:
+            continue
+        if not (abs(tn - t - STEP) < 1e-3 and abs(t - tp - STEP) < 1e-3):
+            continue  # not a 0.02 s trace here
+        if not toes or len(toes) != len(toes_p) or len(toes) != len(toes_n):
+            continue
+        # the kicking toe: the one nearest the ball at the contact state
+        k = min(range(len(toes)), key=lambda j: norm(sub(toes[j], ball)))
+        launch = [x / STEP for x in sub(ball_n, ball)]
+        speed = norm(launch)
+        if speed < KICKED:
+            continue
+        u = [x / speed for x in launch]
+        heading = math.atan2(u[1], u[0])
+        along = [math.cos(heading), math.sin(heading), 0.0]
+        across = [-math.sin(heading), math.cos(heading), 0.0]
+        rel = sub(toes[k], ball)
+        v_in = [x / STEP for x in sub(toes[k], toes_p[k])]
+        v_out = [x / STEP for x in sub(toes_n[k], toes[k])]
+        frame = lambda v: [dot(v, along), dot(v, across), v[2]]
+        normal_in = dot(v_in, u)
+        found.append(
+            dict(
+                time=t,
+                toe=frame(rel),
+                v_in=frame(v_in),
+                v_out=frame(v_out),
+                launch=speed,
+                elevation=math.degrees(math.asin(max(-1.0, min(1.0, u[2])))),
+                ratio=speed / normal_in if normal_in > 1e-6 else float("nan"),
+                normal_in=normal_in,
+                normal_out=dot(v_out, u),
+            )
+        )
+    return found
+
+
+def line(c):
+    f = lambda v: "(" + ", ".join(f"{x:+.3f}" for x in v) + ")"
+    g = lambda v: "(" + ", ".join(f"{x:+.2f}" for x in v) + ")"
+    return (
+        f"t {c['time']:.2f}: toe at {f(c['toe'])} m of the ball; toe velocity in {g(c['v_in'])}, "
+        f"out {g(c['v_out'])} m/s; launch {c['launch']:.2f} m/s at {c['elevation']:.1f} deg; "
+        f"along it: toe in {c['normal_in']:.2f}, out {c['normal_out']:.2f} m/s; ratio {c['ratio']:.2f}"
+    )
+
+
+def main(argv):
+    if len(argv) != 2:
+        sys.exit(__doc__)
+    with open(argv[1]) as f:
+        found = contacts(rows(f))
+    if not found:
+        sys.exit("no contact found (a 0.02 s --monitor-step trace with nao3d::trainer::kick_bench=debug?)")
+    for c in found:
+        print(line(c))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
