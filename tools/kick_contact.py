@@ -15,7 +15,9 @@ ball's centre (m: along the ball's launch heading, across it, up), the
 toe's velocity over the step into that state (what the server's bounce
 sees) and over the step after it, the launch (m/s, elevation deg), and
 launch / (toe velocity . launch direction): about 1.8-1.9 for the NAO's
-foot (the ball's bounce 0.8, the foot many times the ball's mass).
+foot (the ball's bounce 0.8, the foot many times the ball's mass); and
+the support foot's toe edge height (0.009 m flat: more, the support foot
+has rolled back onto its heel and the whole body with it).
 """
 import math
 import re
@@ -87,6 +89,9 @@ def contacts(samples):
         v_out = [x / STEP for x in sub(toes_n[k], toes[k])]
         frame = lambda v: [dot(v, along), dot(v, across), v[2]]
         normal_in = dot(v_in, u)
+        # the other foot's toe edge over the grass (flat: 0.009 m; higher:
+        # the support foot has rolled onto its heel)
+        others = [toes[j][2] for j in range(len(toes)) if j != k]
         found.append(
             dict(
                 time=t,
@@ -98,6 +103,7 @@ def contacts(samples):
                 ratio=speed / normal_in if normal_in > 1e-6 else float("nan"),
                 normal_in=normal_in,
                 normal_out=dot(v_out, u),
+                support_toe_z=min(others) if others else float("nan"),
             )
         )
     return found
@@ -109,7 +115,8 @@ def line(c):
     return (
         f"t {c['time']:.2f}: toe at {f(c['toe'])} m of the ball; toe velocity in {g(c['v_in'])}, "
         f"out {g(c['v_out'])} m/s; launch {c['launch']:.2f} m/s at {c['elevation']:.1f} deg; "
-        f"along it: toe in {c['normal_in']:.2f}, out {c['normal_out']:.2f} m/s; ratio {c['ratio']:.2f}"
+        f"along it: toe in {c['normal_in']:.2f}, out {c['normal_out']:.2f} m/s; ratio {c['ratio']:.2f}; "
+        f"support toe {c['support_toe_z']:.3f} m up"
     )
 
 

@@ -44,6 +44,7 @@ class Contact(unittest.TestCase):
         # the toe's 5 m/s along the ground, 30 deg off the launch
         self.assertAlmostEqual(c["normal_in"], 5.0 * math.cos(up), places=6)
         self.assertAlmostEqual(c["ratio"], 9.0 / (5.0 * math.cos(up)), places=6)
+        self.assertAlmostEqual(c["support_toe_z"], 0.01, places=6)
 
     def test_the_launch_heading_frames_the_toe(self):
         # launched along +y: the toe's +y velocity is along it, its x across
