@@ -494,13 +494,7 @@ impl SceneGraph {
     /// Every foot's body centre in global coordinates, and whether it is a
     /// left foot (all robots'; for skill benches with one robot).
     pub fn feet(&self) -> Vec<(bool, Vector3<f64>)> {
-        if !self.valid {
-            return Vec::new();
-        }
-        self.feet
-            .iter()
-            .filter_map(|&(node, left)| Some((left, self.position(node)?)))
-            .collect()
+        self.foot_points(Vector3::zeros())
     }
 
     /// Every foot body's point `local` (its body frame: x right, y
