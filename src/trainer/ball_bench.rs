@@ -202,8 +202,8 @@ impl RobotBench for BallBench {
         serde_json::json!({ "throws": self.grid, "trials": self.trials, "from": THROW_FROM })
     }
 
-    fn settle_updates(&self) -> u32 {
-        10
+    fn settle_seconds(&self) -> f64 {
+        0.4
     }
 
     fn start(&self, index: usize, _last: Option<&Snapshot>) -> Vec<TrainerCommand> {

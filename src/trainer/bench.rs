@@ -215,10 +215,10 @@ pub trait RobotBench {
     /// What it ran with, for the table's title and the JSON; it sees the
     /// rows, for figures over all trials (a success rate, a median).
     fn settings(&self, rows: &[BenchRow]) -> serde_json::Value;
-    /// Monitor updates (2 cycles each) to wait after the robot joined, for
-    /// it to beam and settle.
-    fn settle_updates(&self) -> u32 {
-        50
+    /// Game seconds to wait after the robot joined, for it to beam and
+    /// settle.
+    fn settle_seconds(&self) -> f64 {
+        2.0
     }
     /// The trainer commands that start trial `index`, sent once the robot
     /// has settled (`last`: the newest monitor sample then). Default: play
@@ -281,7 +281,7 @@ async fn robot_attempt<B: RobotBench>(
             std::slice::from_ref(spec),
             brains,
             Duration::from_secs(20),
-            bench.settle_updates(),
+            bench.settle_seconds(),
         )
         .await?;
     let start = bench.start(index, w.monitor().last());
@@ -522,8 +522,8 @@ impl RobotBench for StandBench {
         })
     }
 
-    fn settle_updates(&self) -> u32 {
-        25
+    fn settle_seconds(&self) -> f64 {
+        1.0
     }
 
     fn track(&self, _index: usize) -> StandTrack {

@@ -145,11 +145,7 @@ fn load_kickoff_spec(a: &KickoffArgs) -> Result<TrialSpec, String> {
         spec.max_time = t;
     }
     spec.server.binary = a.common.server_binary.clone();
-    if let Some(step) = a.common.monitor_step {
-        spec.server.monitor_step = Some(step);
-        // the settle wait counts updates: keep it at about 1 s of game time
-        spec.settle_updates = (1.0 / step).ceil() as u32;
-    }
+    spec.server.monitor_step = a.common.monitor_step;
     Ok(spec)
 }
 

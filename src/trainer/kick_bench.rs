@@ -404,8 +404,8 @@ impl RobotBench for KickBench {
         })
     }
 
-    fn settle_updates(&self) -> u32 {
-        25
+    fn settle_seconds(&self) -> f64 {
+        1.0
     }
 
     /// The robot behind the ball facing +x (the server's yaw -90), a hair

@@ -42,12 +42,30 @@ pub struct ServerSettings {
     pub threaded_agent_control: bool,
     /// `$serverMultiThreadedMode` (keep off: see the module doc).
     pub multi_threaded: bool,
-    /// `$monitorStep`, s between monitor updates (server default 0.04).
+    /// `$monitorStep`, s between monitor updates (server default
+    /// [`DEFAULT_MONITOR_STEP`]).
     pub monitor_step: Option<f64>,
     /// How long one start may take before it is retried on other ports.
     pub startup_timeout: Duration,
     /// Start attempts before giving up.
     pub attempts: u32,
+}
+
+/// The server's own `$monitorStep`, s.
+pub const DEFAULT_MONITOR_STEP: f64 = 0.04;
+
+impl ServerSettings {
+    /// Seconds between monitor updates on this server.
+    pub fn monitor_step(&self) -> f64 {
+        self.monitor_step.unwrap_or(DEFAULT_MONITOR_STEP)
+    }
+
+    /// The monitor updates that span `seconds` of game time on this
+    /// server (at least one).
+    pub fn updates_in(&self, seconds: f64) -> u32 {
+        // less a hair: 1.0 / 0.04 is 25, not 26
+        ((seconds / self.monitor_step() - 1e-9).ceil() as u32).max(1)
+    }
 }
 
 impl Default for ServerSettings {
@@ -466,6 +484,23 @@ impl Drop for LocalServer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A settle wait is game time: the same second is twice the updates
+    /// at a 0.02 s monitor step as at the server's 0.04 (a finer trace
+    /// must not halve the robot's settle), and never none.
+    #[test]
+    fn updates_span_game_seconds_at_the_servers_monitor_step() {
+        let at = |step: Option<f64>| ServerSettings {
+            monitor_step: step,
+            ..ServerSettings::default()
+        };
+        assert_eq!(at(None).updates_in(1.0), 25);
+        assert_eq!(at(None).updates_in(0.4), 10);
+        assert_eq!(at(None).updates_in(2.0), 50);
+        assert_eq!(at(Some(0.02)).updates_in(1.0), 50);
+        assert_eq!(at(Some(0.08)).updates_in(1.0), 13);
+        assert_eq!(at(Some(1.0)).updates_in(0.4), 1);
+    }
 
     #[test]
     fn sets_ruby_globals_by_line() {

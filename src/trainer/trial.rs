@@ -54,9 +54,9 @@ pub struct TrialSpec {
     pub max_time: f64,
     pub server: ServerSettings,
     pub our_side: Side,
-    /// Monitor updates (2 cycles each) to wait after the last player joined,
-    /// before the command: the robots beam and settle into their stance.
-    pub settle_updates: u32,
+    /// Game seconds to wait after the last player joined, before the
+    /// command: the robots beam and settle into their stance.
+    pub settle_seconds: f64,
     /// Wall time one player may take to appear on the field.
     pub join_timeout: Duration,
     /// The declared setplay bound with the definition's values: the only
@@ -229,7 +229,7 @@ impl TrialSpec {
                 ..ServerSettings::default()
             },
             our_side: Side::Left,
-            settle_updates: 25,
+            settle_seconds: 1.0,
             join_timeout: Duration::from_secs(20),
             setplay,
         })
@@ -391,6 +391,8 @@ pub enum TrialError {
 pub struct Worker {
     pub id: usize,
     server: LocalServer,
+    /// The server's settings (its monitor step counts the settle wait).
+    settings: ServerSettings,
     monitor: Monitor,
     /// The players of the last attempt, replaced one by one before the next.
     players: Option<Fielded>,
@@ -404,6 +406,7 @@ impl Worker {
         let mut w = Worker {
             id,
             server,
+            settings: settings.clone(),
             monitor,
             players: None,
         };
@@ -443,13 +446,14 @@ impl Worker {
 
     /// Prepares an attempt: resets the game, fields fresh players (the
     /// last attempt's are replaced one by one, see [`Fielded::refresh`]) and
-    /// lets them settle for `settle_updates` monitor updates.
+    /// lets them settle for `settle_seconds` of game time (counted in
+    /// monitor updates: the game clock stands still before the kick-off).
     pub async fn prepare(
         &mut self,
         players: &[PlayerSpec],
         brains: &BrainFactory,
         join_timeout: Duration,
-        settle_updates: u32,
+        settle_seconds: f64,
     ) -> Result<Fielded, TrialError> {
         self.reset().await?;
         let port = self.server.agent_port();
@@ -472,7 +476,7 @@ impl Worker {
                 .await?
             }
         };
-        for _ in 0..settle_updates {
+        for _ in 0..self.settings.updates_in(settle_seconds) {
             self.monitor.next().await?;
         }
         Ok(fielded)
@@ -496,7 +500,7 @@ impl Worker {
                 &spec.players,
                 brains,
                 spec.join_timeout,
-                spec.settle_updates,
+                spec.settle_seconds,
             )
             .await?;
         let setup_seconds = started.elapsed().as_secs_f64();
