@@ -55,6 +55,30 @@ class Contact(unittest.TestCase):
             self.assertAlmostEqual(got, want, places=6)
         self.assertAlmostEqual(c["ratio"], 2.0, places=6)
 
+    def test_the_foot_frame_of_a_pointed_foot(self):
+        # a foot pitched 45 deg toe down, heading 90 deg (+y): its toe edge
+        # 0.08 along the sole and 0.01 under it; the ball's centre 0.03 up
+        # from the toe edge (normal to the sole) and 0.005 along it
+        p = math.radians(-45)
+        foot = [1.0, 2.0, 0.1]
+        along = [0.0, math.cos(p), math.sin(p)]
+        up = [0.0, -math.sin(p), math.cos(p)]
+        toe = [f + 0.08 * a - 0.01 * u for f, a, u in zip(foot, along, up)]
+        ball = [t + 0.005 * a + 0.03 * u for t, a, u in zip(toe, along, up)]
+        pitch, f, u = kc.foot_frame(foot, toe, ball)
+        self.assertAlmostEqual(pitch, -45.0, places=6)
+        self.assertAlmostEqual(f, 0.005, places=9)
+        self.assertAlmostEqual(u, 0.03, places=9)
+
+    def test_the_feet_come_with_the_toes(self):
+        found = self.kick([5.0, 0.0, 0.0], [8.0, 0.0, 0.0], [-9.02, 0.0, 0.02])
+        # the helper's feet: the kicking (second) foot's origin at
+        # (-9.2, 0.05, 0.02), its toe edge at (-9.02, 0, 0.02): not a rigid
+        # foot, but its pitch is the one from those two points
+        d = [-9.02 + 9.2, -0.05, 0.0]
+        want = math.degrees(math.atan2(0.0, math.hypot(d[0], d[1])) + math.atan2(0.01, 0.08))
+        self.assertAlmostEqual(found[0]["foot_pitch"], want, places=6)
+
     def test_a_coarse_trace_has_no_contact(self):
         lines = [trace_line(1.0 + 0.04 * i, [-9.0 + (0.3 * i if i > 0 else 0), 0, 0.042], [[0, 0, 0]])
                  for i in range(-2, 3)]
