@@ -220,8 +220,14 @@ pub trait RobotBench {
     fn settle_seconds(&self) -> f64 {
         2.0
     }
+    /// Trainer commands sent once the robot has settled, before
+    /// [`RobotBench::start`], and the game seconds it then stands before
+    /// the start (`last`: the newest monitor sample then). Default: none.
+    fn place(&self, _index: usize, _last: Option<&Snapshot>) -> (Vec<TrainerCommand>, f64) {
+        (Vec::new(), 0.0)
+    }
     /// The trainer commands that start trial `index`, sent once the robot
-    /// has settled (`last`: the newest monitor sample then). Default: play
+    /// has settled (and stood the [`RobotBench::place`] wait) (`last`: the newest monitor sample then). Default: play
     /// on, nothing else moves the robot.
     fn start(&self, _index: usize, _last: Option<&Snapshot>) -> Vec<TrainerCommand> {
         vec![TrainerCommand::PlayMode(PlayMode::PlayOn)]
@@ -284,6 +290,11 @@ async fn robot_attempt<B: RobotBench>(
             bench.settle_seconds(),
         )
         .await?;
+    let (place, stand) = bench.place(index, w.monitor().last());
+    if !place.is_empty() {
+        w.monitor().send(&place)?;
+        w.wait(stand).await?;
+    }
     let start = bench.start(index, w.monitor().last());
     w.monitor().send(&start)?;
     let mut track = bench.track(index);

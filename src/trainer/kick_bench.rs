@@ -6,7 +6,8 @@
 //! A bench on the shared single-robot runner ([`run_robot_bench`]): each
 //! trial fields a fresh player with [`Order::Kick`]; once it has settled
 //! the trainer moves it `--behind` metres behind the ball, facing +x (the
-//! walking direction), places the ball and sets PlayOn; the player
+//! walking direction), lets it stand `--stand` seconds
+//! ([`STAND_AFTER_MOVE`]), places the ball and sets PlayOn; the player
 //! approaches and kicks. The ball starts 9 m back from the
 //! field centre along the kick direction, so a 20 m kick in any direction
 //! stays on the field. Everything is measured from the monitor's ground
@@ -54,6 +55,14 @@ pub const DIRECTION_MIN_TRAVEL: f64 = 0.3;
 pub const ROLL_LIMIT: f64 = 20.0;
 /// Ball centre height at rest, m (its radius).
 pub const BALL_Z: f64 = 0.042;
+/// Game seconds the robot stands after the trainer moved it behind the
+/// ball, before the ball is placed and play goes on. The move sets the
+/// torso upright, off the stance's forward lean (7.5 deg on type 1): the
+/// robot tips forward onto its toes and rocks back for about 1.2 s (live,
+/// 2026-12-14, type 1: the torso's tilt 0.006 -> 0.19 -> 0.04 rad). A kick
+/// approach begun at once walked into that rocking: type 1's farther kick
+/// place fell backward in 7 of 64 starts, before its kick began.
+pub const STAND_AFTER_MOVE: f64 = 1.5;
 /// How far back from the field centre the ball starts, along the kick
 /// direction, m.
 const START_BACK: f64 = 9.0;
@@ -77,6 +86,10 @@ pub struct KickArgs {
     /// A trial without contact ends this many game seconds after PlayOn.
     #[arg(long, default_value_t = 20.0)]
     pub timeout: f64,
+    /// Game seconds the moved robot stands before PlayOn (0: play on at
+    /// once, as before 2026-12-14; see [`STAND_AFTER_MOVE`]).
+    #[arg(long, default_value_t = STAND_AFTER_MOVE)]
+    pub stand: f64,
     #[command(flatten)]
     pub common: CommonArgs,
 }
@@ -357,9 +370,26 @@ pub struct KickBench {
     pub behind: f64,
     pub timeout: f64,
     pub trials: usize,
+    /// See [`KickArgs::stand`].
+    pub stand: f64,
 }
 
 impl KickBench {
+    /// The trainer's move of the robot behind the ball facing +x (the
+    /// server's yaw -90), a hair above its settled height.
+    fn move_robot(&self, last: Option<&Snapshot>) -> TrainerCommand {
+        let start = ball_start(self.order.direction);
+        let z = last
+            .and_then(|s| s.agent(Side::Left, BENCH_UNUM))
+            .map_or(0.37, |p| p.position.z + 0.005);
+        TrainerCommand::MoveAgent {
+            side: Side::Left,
+            unum: BENCH_UNUM,
+            pos: [start[0] - self.behind, start[1], z],
+            yaw_deg: Some(-90.0),
+        }
+    }
+
     fn wanted(&self) -> Option<f64> {
         match self.order.kind {
             KickKind::Pass { distance } => Some(distance),
@@ -391,6 +421,7 @@ impl RobotBench for KickBench {
             "kick": kick,
             "direction_deg": self.order.direction.to_degrees(),
             "behind_m": self.behind,
+            "stand_s": self.stand,
             "trials": self.trials,
             "mean_travel_m": col(0).sum::<f64>() / n,
             "median_travel_m": median(col(0)),
@@ -409,25 +440,30 @@ impl RobotBench for KickBench {
     }
 
     /// The robot behind the ball facing +x (the server's yaw -90), a hair
-    /// above its settled height; the ball still at its start; play on.
+    /// above its settled height, then [`KickBench::stand`] seconds to
+    /// stand (the ball is placed at the start: before the kick-off the
+    /// server keeps it at the centre).
+    fn place(&self, _index: usize, last: Option<&Snapshot>) -> (Vec<TrainerCommand>, f64) {
+        if self.stand <= 0.0 {
+            return (Vec::new(), 0.0);
+        }
+        (vec![self.move_robot(last)], self.stand)
+    }
+
+    /// The ball still at its start, play on (and the move, without a
+    /// stand).
     fn start(&self, _index: usize, last: Option<&Snapshot>) -> Vec<TrainerCommand> {
         let start = ball_start(self.order.direction);
-        let z = last
-            .and_then(|s| s.agent(Side::Left, BENCH_UNUM))
-            .map_or(0.37, |p| p.position.z + 0.005);
-        vec![
-            TrainerCommand::MoveAgent {
-                side: Side::Left,
-                unum: BENCH_UNUM,
-                pos: [start[0] - self.behind, start[1], z],
-                yaw_deg: Some(-90.0),
-            },
-            TrainerCommand::Ball {
-                pos: [start[0], start[1], BALL_Z],
-                vel: Some([0.0; 3]),
-            },
-            TrainerCommand::PlayMode(PlayMode::PlayOn),
-        ]
+        let mut commands = Vec::with_capacity(3);
+        if self.stand <= 0.0 {
+            commands.push(self.move_robot(last));
+        }
+        commands.push(TrainerCommand::Ball {
+            pos: [start[0], start[1], BALL_Z],
+            vel: Some([0.0; 3]),
+        });
+        commands.push(TrainerCommand::PlayMode(PlayMode::PlayOn));
+        commands
     }
 
     fn track(&self, _index: usize) -> KickTrack {
@@ -487,6 +523,10 @@ pub fn run_kick(a: KickArgs) -> ExitCode {
         error!("--behind and --timeout must be positive");
         return ExitCode::from(2);
     }
+    if !(a.stand.is_finite() && a.stand >= 0.0) {
+        error!("--stand must be 0 or more");
+        return ExitCode::from(2);
+    }
     let brains = match kick_brains(&a) {
         Ok(b) => b,
         Err(code) => return code,
@@ -497,6 +537,7 @@ pub fn run_kick(a: KickArgs) -> ExitCode {
         behind: a.behind,
         timeout: a.timeout,
         trials: a.trials,
+        stand: a.stand,
     };
     let run = BenchRun {
         robot_type,
@@ -714,5 +755,43 @@ mod tests {
         assert_eq!(median([3.0, 1.0, f64::NAN, 2.0]), Some(2.0));
         assert_eq!(median([4.0, 1.0]), Some(2.5));
         assert_eq!(median([f64::NAN]), None);
+    }
+
+    /// With a stand the robot is moved first and the ball placed at the
+    /// start (before the kick-off the server keeps it at the centre);
+    /// without one both go out with PlayOn, as before.
+    #[test]
+    fn the_robot_stands_after_its_move_before_play_goes_on() {
+        let bench = |stand| KickBench {
+            robot_type: 1,
+            order: KickOrder::parse("long").expect("long parses"),
+            behind: 0.5,
+            timeout: 20.0,
+            trials: 1,
+            stand,
+        };
+        let moves = |c: &[TrainerCommand]| {
+            c.iter()
+                .filter(|c| matches!(c, TrainerCommand::MoveAgent { .. }))
+                .count()
+        };
+        let standing = bench(1.5);
+        let (place, seconds) = standing.place(0, None);
+        assert_eq!((moves(&place), seconds), (1, 1.5));
+        let start = standing.start(0, None);
+        assert_eq!(moves(&start), 0);
+        assert!(matches!(start.first(), Some(TrainerCommand::Ball { .. })));
+        assert!(matches!(
+            start.last(),
+            Some(TrainerCommand::PlayMode(PlayMode::PlayOn))
+        ));
+        let at_once = bench(0.0);
+        assert!(at_once.place(0, None).0.is_empty());
+        let start = at_once.start(0, None);
+        assert_eq!((moves(&start), start.len()), (1, 3));
+        let Some(TrainerCommand::MoveAgent { pos, .. }) = start.first() else {
+            panic!("the move comes first: {start:?}");
+        };
+        assert!((pos[0] - (ball_start(0.0)[0] - 0.5)).abs() < 1e-12);
     }
 }

@@ -482,6 +482,15 @@ impl Worker {
         Ok(fielded)
     }
 
+    /// Lets `seconds` of game time pass (counted in monitor updates, as in
+    /// [`Worker::prepare`]): the robots stand meanwhile.
+    pub async fn wait(&mut self, seconds: f64) -> Result<(), TrialError> {
+        for _ in 0..self.settings.updates_in(seconds) {
+            self.monitor.next().await?;
+        }
+        Ok(())
+    }
+
     /// Keeps the players for the next attempt.
     pub fn keep(&mut self, players: Fielded) {
         self.players = Some(players);
