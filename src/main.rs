@@ -185,6 +185,7 @@ fn main() -> ExitCode {
                 unum,
                 robot_type,
                 sync,
+                action_delay: 0,
             };
             let runtime = match tokio::runtime::Builder::new_current_thread()
                 .enable_all()

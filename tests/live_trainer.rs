@@ -234,6 +234,7 @@ async fn the_referee_kicks_off_both_halves_and_reports_the_score() {
         robot_type: RobotType::new(0).unwrap(),
         side,
         kind: PlayerKind::Ours,
+        action_delay: 0,
     };
     let specs = [spec("home", 2, Side::Left), spec("away", 2, Side::Right)];
     let _players = field(
@@ -317,6 +318,7 @@ async fn a_lofted_throw_outruns_a_ground_throw() {
         data: common::crate_dir(),
         server_binary: None,
         monitor_step: None,
+        action_delay: 0,
     };
     let run = BenchRun {
         robot_type: nao3d::protocol::RobotType::new(0).unwrap(),

@@ -26,6 +26,40 @@ pub struct PlayerConfig {
     pub robot_type: RobotType,
     /// Sync mode: `(syn)` ends every reply.
     pub sync: bool,
+    /// Cycles each action is held back before it goes out (0 in play):
+    /// a test of how a skill copes with the server applying commands late
+    /// ([`ActionDelay`]).
+    pub action_delay: usize,
+}
+
+/// A delay line for the encoded actions: each comes out `cycles` replies
+/// after it was made; until the line is full the replies carry none. A
+/// test knob (`--action-delay` of the benches): live (2026-12-14) a single
+/// kick that began a cycle late fell, so how much latency the skills stand
+/// is worth measuring.
+#[derive(Debug, Clone, Default)]
+pub struct ActionDelay {
+    cycles: usize,
+    held: std::collections::VecDeque<String>,
+}
+
+impl ActionDelay {
+    pub fn new(cycles: usize) -> ActionDelay {
+        ActionDelay {
+            cycles,
+            held: std::collections::VecDeque::with_capacity(cycles + 1),
+        }
+    }
+
+    /// Takes this cycle's action; returns the one made `cycles` ago, if any.
+    pub fn pass(&mut self, action: String) -> Option<String> {
+        self.held.push_back(action);
+        if self.held.len() > self.cycles {
+            self.held.pop_front()
+        } else {
+            None
+        }
+    }
 }
 
 /// Counters of one connection, logged when it ends.
@@ -62,6 +96,7 @@ pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, 
     }
     let mut stats = PlayerStats::default();
     let mut joined = false;
+    let mut delay = ActionDelay::new(config.action_delay);
     loop {
         let frame = match conn.receive().await {
             Ok(f) => f,
@@ -115,7 +150,16 @@ pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, 
                 info!(unum, ?side, "joined as unum {unum} on the {side:?} side");
             }
         }
-        brain.act(&mut out);
+        if config.action_delay == 0 {
+            brain.act(&mut out);
+        } else {
+            // a test knob: a fresh buffer a cycle is fine
+            let mut action = String::new();
+            brain.act(&mut action);
+            if let Some(old) = delay.pass(action) {
+                out.push_str(&old);
+            }
+        }
         if config.sync {
             encode_syn(&mut out);
         }
@@ -132,5 +176,25 @@ pub async fn run(config: PlayerConfig, mut brain: Brain) -> Result<PlayerStats, 
             );
         }
         conn.send(&out).await?;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ActionDelay;
+
+    #[test]
+    fn the_delay_line_gives_each_action_back_its_cycles_later() {
+        let mut none = ActionDelay::new(0);
+        assert_eq!(none.pass("a".into()).as_deref(), Some("a"));
+        let mut two = ActionDelay::new(2);
+        let out: Vec<Option<String>> = ["a", "b", "c", "d"]
+            .iter()
+            .map(|a| two.pass((*a).to_owned()))
+            .collect();
+        assert_eq!(
+            out,
+            [None, None, Some("a".to_owned()), Some("b".to_owned())]
+        );
     }
 }

@@ -331,7 +331,7 @@ pub async fn measure_robot_bench<B: RobotBench>(
     brains: &BrainFactory,
     bar: &indicatif::ProgressBar,
 ) -> Result<BenchReport, TrialError> {
-    let spec = bench_player(run.robot_type);
+    let spec = bench_player(run.robot_type, usize::from(run.common.action_delay));
     let settings = bench_servers(run.common);
     let attempt = |mut w: Worker,
                    index: usize|
@@ -430,13 +430,14 @@ pub fn write_bench<B: RobotBench>(
 
 /// The one robot a single-player bench fields: our unum 2 on the left,
 /// beaming to its kick-off place.
-pub fn bench_player(robot_type: RobotType) -> PlayerSpec {
+pub fn bench_player(robot_type: RobotType, action_delay: usize) -> PlayerSpec {
     PlayerSpec {
         team: "nao3d".into(),
         unum: 2,
         robot_type,
         side: Side::Left,
         kind: PlayerKind::Ours,
+        action_delay,
     }
 }
 

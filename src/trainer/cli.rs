@@ -83,6 +83,11 @@ pub struct CommonArgs {
     /// 0.02 sees every physics step (a kick's contact, say).
     #[arg(long, value_parser = monitor_step)]
     pub monitor_step: Option<f64>,
+    /// Cycles the bench player's actions are held back before they go out
+    /// (0..=3): how a skill copes with the server applying them late (in
+    /// sync mode it can run a cycle late, docs/BENCHMARKS.md, issue 7).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=3))]
+    pub action_delay: u8,
 }
 
 /// `--monitor-step`'s value: within 0.02..1 s (a physics step at most

@@ -30,6 +30,8 @@ pub struct PlayerSpec {
     pub side: Side,
     /// Ours (a task) or a peer's (a child process).
     pub kind: PlayerKind,
+    /// Ours: cycles its actions are held back (`--action-delay`; 0 in play).
+    pub action_delay: usize,
 }
 
 /// Who plays a [`PlayerSpec`].
@@ -209,6 +211,7 @@ pub async fn field_one(
                 unum: spec.unum,
                 robot_type: spec.robot_type,
                 sync: true,
+                action_delay: spec.action_delay,
             };
             let brain = brains(spec);
             let (team, unum) = (spec.team.clone(), spec.unum);

@@ -166,6 +166,7 @@ impl TrialSpec {
                     robot_type,
                     side: Side::Left,
                     kind: PlayerKind::Ours,
+                    action_delay: 0,
                 });
             } else {
                 theirs.push(PlayerSpec {
@@ -174,6 +175,7 @@ impl TrialSpec {
                     robot_type,
                     side: Side::Right,
                     kind: opponent.map_or(PlayerKind::Ours, |c| PlayerKind::External(c.to_owned())),
+                    action_delay: 0,
                 });
             }
         }

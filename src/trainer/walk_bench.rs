@@ -573,6 +573,7 @@ mod tests {
                     data: ".".into(),
                     server_binary: None,
                     monitor_step: None,
+                    action_delay: 0,
                 },
             },
             dir: [1.0, 0.0],

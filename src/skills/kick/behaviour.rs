@@ -560,6 +560,7 @@ fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) ->
         max_x: base.max_x - p.dist_to_ball + dist,
         min_y: -p.long_max_y_error,
         max_y: p.long_max_y_error,
+        kick_ang_error: p.long_kick_ang_error_deg.to_radians(),
         kick_angle: angle_deg.to_radians(),
         place_dx: p.place_dx,
         place_dy: p.place_dy,
@@ -583,6 +584,26 @@ mod tests {
     use crate::skills::stand::StandPose;
     use crate::skills::walk::{WalkMode, WalkParameterSet, WalkSkill};
     use crate::world::{World, WorldConfig};
+
+    /// The keyframe kicks take their own heading tolerance, the IK kick
+    /// keeps `kick_ang_error_deg`.
+    #[test]
+    fn keyframe_kicks_take_their_own_heading_tolerance() {
+        let mut p = type0_parameters();
+        p.kick_ang_error_deg = 6.0;
+        p.long_kick_ang_error_deg = 1.5;
+        let long = long_tolerances(&p, [0.0; 8]);
+        let pass = pass_tolerances(&p, [0.0; 8]);
+        let ik = crate::skills::kick::approach::Tolerances::from_parameters(&p);
+        assert!((long.kick_ang_error - 1.5f64.to_radians()).abs() < 1e-12);
+        assert!((pass.kick_ang_error - 1.5f64.to_radians()).abs() < 1e-12);
+        assert!((ik.kick_ang_error - 6.0f64.to_radians()).abs() < 1e-12);
+        // a setplay's delta still widens it
+        let mut d = [0.0; 8];
+        d[6] = 1.0;
+        let wider = long_tolerances(&p, d);
+        assert!((wider.kick_ang_error - 2.5f64.to_radians()).abs() < 1e-12);
+    }
 
     /// Type 0's built-in kick parameters.
     fn type0_parameters() -> KickParameters {

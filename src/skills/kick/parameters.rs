@@ -67,6 +67,11 @@ pub struct KickParameters {
     /// either side of its wanted lateral place when the kick starts, m
     /// (the IK kick has `dist_to_ball_min_y`/`max_y`).
     pub long_max_y_error: f64,
+    /// The keyframe kicks' heading tolerance, deg (the IK kick has
+    /// `kick_ang_error_deg`): the motion kicks along its own fixed angle,
+    /// so a heading error is the ball's direction error and moves the
+    /// ball across the kicking foot.
+    pub long_kick_ang_error_deg: f64,
     /// Passes by the keyframe kick: (distance m, strike stretch) points
     /// measured live, the nearest one played; the stretch (>= 1)
     /// lengthens its strike frames.
@@ -399,6 +404,11 @@ impl KickParameters {
             ("place_turn_back", self.place_turn_back, 1.0),
             ("place_max_back", self.place_max_back, 1.0),
             ("long_max_y_error", self.long_max_y_error, 0.1),
+            (
+                "long_kick_ang_error_deg",
+                self.long_kick_ang_error_deg,
+                20.0,
+            ),
             ("hold_margin", self.hold_margin, 0.1),
             ("hold_angle_deg", self.hold_angle_deg, 20.0),
             ("settle_time", self.settle_time, 3.0),
