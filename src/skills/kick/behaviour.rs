@@ -96,6 +96,9 @@ pub struct KickBehaviour {
     deltas: [f64; 8],
     /// The keyframe kick under way.
     keyframe: Option<KeyframePlayer>,
+    /// The joint angles when the keyframe kick under way began, and its
+    /// cycles since ([`late_start`]).
+    keyframe_start: Option<(Joints<f64>, u32)>,
     state: State,
     /// Since when the walk has been standing (the body settles before a
     /// kick starts).
@@ -121,6 +124,7 @@ impl KickBehaviour {
             deltas: [0.0; 8],
             long: None,
             keyframe: None,
+            keyframe_start: None,
             skill,
             state: State::Approach,
             standing_since: None,
@@ -170,15 +174,31 @@ impl KickBehaviour {
         let player = self.keyframe.as_mut()?;
         if world.fallen {
             self.keyframe = None;
+            self.keyframe_start = None;
             return None;
         }
+        let (start, cycles) = self
+            .keyframe_start
+            .get_or_insert_with(|| (world.body.joints, 0));
+        *cycles += 1;
+        // the server applied the first commands a cycle late: hold the
+        // motion's clock one cycle, so the body runs it as timed
+        let dt = if *cycles == LATE_START_CYCLE && late_start(start, &world.body.joints) {
+            tracing::info!(
+                time = world.time.unwrap_or(0.0),
+                "keyframe kick started a cycle late: holding its clock a cycle"
+            );
+            0.0
+        } else {
+            CYCLE
+        };
         let up = world.body.orientation.rotation().column(2).z;
         let body = BodyState {
             angles: world.body.joints.map(|_, v| Some(*v)),
             torso_tilt: up.clamp(-1.0, 1.0).acos(),
             angular_speed: world.body.gyro.norm(),
         };
-        let s = player.step(CYCLE, &body);
+        let s = player.step(dt, &body);
         if tracing::enabled!(tracing::Level::DEBUG) {
             log_body(world, Some(&s.targets), self.side, "keyframe kick body");
             // feet and ball in the torso's ground-aligned frame, for tuning
@@ -201,6 +221,7 @@ impl KickBehaviour {
             Progress::Finished | Progress::Aborted { .. } => {
                 tracing::info!(progress = ?s.progress, tilt_deg = body.torso_tilt.to_degrees(), "keyframe kick over");
                 self.keyframe = None;
+                self.keyframe_start = None;
                 None
             }
         }
@@ -548,6 +569,20 @@ fn pass_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
     }
 }
 
+/// The keyframe kick's cycle (counting its first as 1) by which the legs
+/// have moved when the server applies commands on time: live (2026-12-14,
+/// type 1's long kick, debug log of targets and measured angles) the
+/// measured angles follow the targets one cycle behind, so the third
+/// cycle's differ from the start's; in 5 of 140 kicks they had not
+/// (the first command applied a cycle late) and 4 of those 5 fell.
+const LATE_START_CYCLE: u32 = 3;
+
+/// Whether no leg joint has moved from `start` (more than 0.05 deg): the
+/// kick's first commands are not applied yet.
+fn late_start(start: &Joints<f64>, now: &Joints<f64>) -> bool {
+    leg_joints().all(|j| (now[j] - start[j]).abs() < 0.05f64.to_radians())
+}
+
 /// A keyframe kick's box with its ball place `[distance to ball m, lateral
 /// place m, kick angle deg]`.
 fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) -> Tolerances {
@@ -584,6 +619,21 @@ mod tests {
     use crate::skills::stand::StandPose;
     use crate::skills::walk::{WalkMode, WalkParameterSet, WalkSkill};
     use crate::world::{World, WorldConfig};
+
+    /// A kick whose legs have not moved by its third cycle started late;
+    /// one whose legs moved, or whose arms alone moved, did not.
+    #[test]
+    fn a_kick_whose_legs_have_not_moved_started_late() {
+        use crate::protocol::JointId;
+        let start = crate::protocol::Joints::<f64>::default();
+        assert!(super::late_start(&start, &start));
+        let mut arms = start;
+        arms[JointId::LeftShoulderPitch] = 0.3;
+        assert!(super::late_start(&start, &arms));
+        let mut moved = start;
+        moved[JointId::RightHipPitch] = 0.7f64.to_radians();
+        assert!(!super::late_start(&start, &moved));
+    }
 
     /// The keyframe kicks take their own heading tolerance, the IK kick
     /// keeps `kick_ang_error_deg`.
