@@ -177,9 +177,7 @@ impl KickBehaviour {
             self.keyframe_start = None;
             return None;
         }
-        let (start, cycles) = self
-            .keyframe_start
-            .get_or_insert_with(|| (world.body.joints, 0));
+        let (start, cycles) = self.keyframe_start.get_or_insert((world.body.joints, 0));
         *cycles += 1;
         // the server applied the first commands a cycle late: hold the
         // motion's clock one cycle, so the body runs it as timed
