@@ -227,8 +227,9 @@ pub trait RobotBench {
         (Vec::new(), 0.0)
     }
     /// The trainer commands that start trial `index`, sent once the robot
-    /// has settled (and stood the [`RobotBench::place`] wait) (`last`: the newest monitor sample then). Default: play
-    /// on, nothing else moves the robot.
+    /// has settled and stood the [`RobotBench::place`] wait (`last`: the
+    /// newest monitor sample then). Default: play on, nothing else moves
+    /// the robot.
     fn start(&self, _index: usize, _last: Option<&Snapshot>) -> Vec<TrainerCommand> {
         vec![TrainerCommand::PlayMode(PlayMode::PlayOn)]
     }

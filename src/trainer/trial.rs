@@ -478,9 +478,7 @@ impl Worker {
                 .await?
             }
         };
-        for _ in 0..self.settings.updates_in(settle_seconds) {
-            self.monitor.next().await?;
-        }
+        self.wait(settle_seconds).await?;
         Ok(fielded)
     }
 
