@@ -69,6 +69,20 @@ impl KickOrder {
     }
 }
 
+/// One cycle of a keyframe kick ([`KeyframePlayer`]). Returned once a
+/// cycle and matched at once, so its size does not matter; boxing the
+/// targets would allocate every cycle.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+enum KeyframeCycle {
+    /// Under way: its joint targets and feed-forward speeds.
+    Run(Joints<Option<f64>>, Joints<f64>),
+    /// It started late ([`late_start`]) and stopped in the stand.
+    Late,
+    /// Finished, aborted, or the robot fell.
+    Over,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum State {
     Approach,
@@ -169,27 +183,30 @@ impl KickBehaviour {
         }
     }
 
-    /// One cycle of the keyframe kick under way, or `None` once it is over.
-    fn keyframe_step(&mut self, world: &World) -> Option<(Joints<Option<f64>>, Joints<f64>)> {
-        let player = self.keyframe.as_mut()?;
+    /// One cycle of the keyframe kick under way.
+    fn keyframe_step(&mut self, world: &World) -> KeyframeCycle {
+        let Some(player) = self.keyframe.as_mut() else {
+            return KeyframeCycle::Over;
+        };
         if world.fallen {
             self.keyframe = None;
             self.keyframe_start = None;
-            return None;
+            return KeyframeCycle::Over;
         }
         let (start, cycles) = self.keyframe_start.get_or_insert((world.body.joints, 0));
         *cycles += 1;
-        // the server applied the first commands a cycle late: hold the
-        // motion's clock one cycle, so the body runs it as timed
-        let dt = if *cycles == LATE_START_CYCLE && late_start(start, &world.body.joints) {
+        // the server applied the first commands late: the legs are still
+        // in the stand, so the kick stops there and starts over
+        if *cycles == LATE_START_CYCLE && late_start(start, &world.body.joints) {
             tracing::info!(
                 time = world.time.unwrap_or(0.0),
-                "keyframe kick started a cycle late: holding its clock a cycle"
+                "keyframe kick started late: standing and starting over"
             );
-            0.0
-        } else {
-            CYCLE
-        };
+            self.keyframe = None;
+            self.keyframe_start = None;
+            return KeyframeCycle::Late;
+        }
+        let dt = CYCLE;
         let up = world.body.orientation.rotation().column(2).z;
         let body = BodyState {
             angles: world.body.joints.map(|_, v| Some(*v)),
@@ -215,12 +232,12 @@ impl KickBehaviour {
             );
         }
         match s.progress {
-            Progress::Running { .. } => Some((s.targets, s.speeds)),
+            Progress::Running { .. } => KeyframeCycle::Run(s.targets, s.speeds),
             Progress::Finished | Progress::Aborted { .. } => {
                 tracing::info!(progress = ?s.progress, tilt_deg = body.torso_tilt.to_degrees(), "keyframe kick over");
                 self.keyframe = None;
                 self.keyframe_start = None;
-                None
+                KeyframeCycle::Over
             }
         }
     }
@@ -259,11 +276,18 @@ impl KickBehaviour {
                     self.skill.abort();
                 }
                 if self.keyframe.is_some() {
-                    if let Some((targets, speeds)) = self.keyframe_step(world) {
-                        return (targets, Some(speeds));
+                    match self.keyframe_step(world) {
+                        KeyframeCycle::Run(targets, speeds) => return (targets, Some(speeds)),
+                        KeyframeCycle::Late => {
+                            // back in the kick pose: it settles anew first
+                            self.state = State::Approach;
+                            self.standing_since = Some(now);
+                        }
+                        KeyframeCycle::Over => {
+                            tracing::info!(time = now, "keyframe kick done");
+                            self.state = State::Done { since: now };
+                        }
                     }
-                    tracing::info!(time = now, "keyframe kick done");
-                    self.state = State::Done { since: now };
                     return (stand(walk), None);
                 }
                 match self.skill.step(gyro) {
@@ -296,9 +320,10 @@ impl KickBehaviour {
                         };
                         self.keyframe = Some(motion.long_player(*robot_type, run.side()));
                         self.state = State::Kicking;
+                        // its first cycle: it cannot have started late yet
                         match self.keyframe_step(world) {
-                            Some((targets, speeds)) => (targets, Some(speeds)),
-                            None => (stand(walk), None),
+                            KeyframeCycle::Run(targets, speeds) => (targets, Some(speeds)),
+                            KeyframeCycle::Late | KeyframeCycle::Over => (stand(walk), None),
                         }
                     }
                 }
@@ -429,7 +454,9 @@ impl KickBehaviour {
                                     }
                                 });
                                 self.state = State::Kicking;
-                                if let Some((targets, speeds)) = self.keyframe_step(world) {
+                                if let KeyframeCycle::Run(targets, speeds) =
+                                    self.keyframe_step(world)
+                                {
                                     return (targets, Some(speeds));
                                 }
                                 return (stand(walk), None);
@@ -573,6 +600,10 @@ fn pass_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
 /// measured angles follow the targets one cycle behind, so the third
 /// cycle's differ from the start's; in 5 of 140 kicks they had not
 /// (the first command applied a cycle late) and 4 of those 5 fell.
+/// Holding the motion's clock a cycle then (session 15) kept them up, but
+/// live (session 16, type 1, the bench's trace) 2 of 3 such kicks met the
+/// ball with the support foot rolled back onto its heel, 7.4 m: so such a
+/// kick stops in the stand, settles anew and starts over.
 const LATE_START_CYCLE: u32 = 3;
 
 /// Whether no leg joint has moved from `start` (more than 0.05 deg): the
@@ -664,10 +695,36 @@ mod tests {
     /// kick's place (t = 10 s), the walk first left its stand and the
     /// keyframe kick began: type 0, the built-in data, `p` (straight kick).
     fn first_walk_and_kick(p: &KickParameters) -> (Option<f64>, Option<f64>) {
+        let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(p);
+        let order = KickOrder::parse("long").expect("a valid order");
+        let (mut walked, mut kicked) = (None, None);
+        for i in 0..400 {
+            let now = 10.0 + f64::from(i) * 0.02;
+            world.time = Some(now);
+            world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
+            world.ball.last_seen = Some(now);
+            behaviour.step(&order, &world, &mut walk, None);
+            if walked.is_none() && walk.engine().mode() != WalkMode::Standing {
+                walked = Some(now - 10.0);
+            }
+            if behaviour.kicking() {
+                kicked = Some(now - 10.0);
+                break;
+            }
+        }
+        (walked, kicked)
+    }
+
+    /// Type 0's behaviour with the built-in data and `p`, its walk, a world
+    /// and the ball (torso frame) at the long kick's place (straight, right
+    /// foot).
+    fn in_the_long_kick_pose(
+        p: &KickParameters,
+    ) -> (KickBehaviour, WalkSkill, World, Vector2<f64>) {
         let t0 = RobotType::ALL[0];
         let walk_set = WalkParameterSet::builtin();
         let stand = StandPose::builtin();
-        let mut walk = WalkSkill::new(walk_set.for_type(t0).clone(), t0, &stand);
+        let walk = WalkSkill::new(walk_set.for_type(t0).clone(), t0, &stand);
         let skill = KickSkill::new(p.clone(), walk_set.for_type(t0), t0, &stand);
         let tolerances = long_tolerances(p, [0.0; 8]);
         // the ball where the long kick's pose wants it, right foot
@@ -685,26 +742,63 @@ mod tests {
             ),
             "the test's ball {ball:?} is not in the kick pose"
         );
-        let mut behaviour =
-            KickBehaviour::new(skill).with_long_motion(LongKickMotion::builtin(), t0);
+        let behaviour = KickBehaviour::new(skill).with_long_motion(LongKickMotion::builtin(), t0);
+        let world = World::new(WorldConfig::default());
+        (behaviour, walk, world, ball)
+    }
+
+    /// The cycles (from t = 10 s, 0.02 s each, 300 in all) at which a
+    /// keyframe long kick began, in the long kick's pose, when the server
+    /// applies the kick's commands (the legs move from the kick's second
+    /// cycle on) or never does (the legs stay in the stand); and the
+    /// longest a kick was under way, cycles; and the settle time, s.
+    fn keyframe_kick_starts(applied: bool) -> (Vec<u32>, u32, f64) {
+        use crate::protocol::JointId;
+        let mut p = type0_parameters();
+        p.long_kick_angle_deg = 0.0;
+        p.long_keyframe = true;
+        p.run_up_time = 0.0;
+        let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(&p);
         let order = KickOrder::parse("long").expect("a valid order");
-        let mut world = World::new(WorldConfig::default());
-        let (mut walked, mut kicked) = (None, None);
-        for i in 0..400 {
+        let (mut starts, mut kicking_for, mut longest) = (Vec::new(), 0, 0);
+        for i in 0..300 {
             let now = 10.0 + f64::from(i) * 0.02;
             world.time = Some(now);
             world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
             world.ball.last_seen = Some(now);
-            behaviour.step(&order, &world, &mut walk, None);
-            if walked.is_none() && walk.engine().mode() != WalkMode::Standing {
-                walked = Some(now - 10.0);
+            if applied && kicking_for > 0 {
+                world.body.joints[JointId::LeftKneePitch] -= 0.01;
             }
+            behaviour.step(&order, &world, &mut walk, None);
             if behaviour.kicking() {
-                kicked = Some(now - 10.0);
-                break;
+                if kicking_for == 0 {
+                    starts.push(i);
+                }
+                kicking_for += 1;
+                longest = longest.max(kicking_for);
+            } else {
+                kicking_for = 0;
             }
         }
-        (walked, kicked)
+        (starts, longest, p.settle_time)
+    }
+
+    /// A keyframe kick whose legs have not moved by its third cycle stops
+    /// in the stand, settles anew and starts over; one whose legs move
+    /// plays on.
+    #[test]
+    fn a_keyframe_kick_that_started_late_settles_and_starts_over() {
+        let (starts, longest, settle) = keyframe_kick_starts(false);
+        assert!(starts.len() >= 2, "started {starts:?}");
+        assert!(longest < 5, "a late kick played {longest} cycles");
+        let gap = f64::from(starts[1] - starts[0]) * 0.02;
+        assert!(
+            gap >= settle && gap <= settle + 0.2,
+            "started again {gap} s later (settle {settle} s)"
+        );
+        let (starts, longest, _) = keyframe_kick_starts(true);
+        assert_eq!(starts.len(), 1, "a kick under way started over: {starts:?}");
+        assert!(longest > 50, "the kick played only {longest} cycles");
     }
 
     /// The run-up in the behaviour (src/skills/kick/run_up.rs): settled in
