@@ -206,14 +206,13 @@ impl KickBehaviour {
             self.keyframe_start = None;
             return KeyframeCycle::Late;
         }
-        let dt = CYCLE;
         let up = world.body.orientation.rotation().column(2).z;
         let body = BodyState {
             angles: world.body.joints.map(|_, v| Some(*v)),
             torso_tilt: up.clamp(-1.0, 1.0).acos(),
             angular_speed: world.body.gyro.norm(),
         };
-        let s = player.step(dt, &body);
+        let s = player.step(CYCLE, &body);
         if tracing::enabled!(tracing::Level::DEBUG) {
             log_body(world, Some(&s.targets), self.side, "keyframe kick body");
             // feet and ball in the torso's ground-aligned frame, for tuning
@@ -699,10 +698,7 @@ mod tests {
         let order = KickOrder::parse("long").expect("a valid order");
         let (mut walked, mut kicked) = (None, None);
         for i in 0..400 {
-            let now = 10.0 + f64::from(i) * 0.02;
-            world.time = Some(now);
-            world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
-            world.ball.last_seen = Some(now);
+            let now = see_the_still_ball(&mut world, ball, i);
             behaviour.step(&order, &world, &mut walk, None);
             if walked.is_none() && walk.engine().mode() != WalkMode::Standing {
                 walked = Some(now - 10.0);
@@ -713,6 +709,16 @@ mod tests {
             }
         }
         (walked, kicked)
+    }
+
+    /// Cycle `i` from t = 10 s (0.02 s a cycle): the world's time, and the
+    /// ball seen at `ball` (torso frame) just now; returns the time.
+    fn see_the_still_ball(world: &mut World, ball: Vector2<f64>, i: u32) -> f64 {
+        let now = 10.0 + f64::from(i) * 0.02;
+        world.time = Some(now);
+        world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
+        world.ball.last_seen = Some(now);
+        now
     }
 
     /// Type 0's behaviour with the built-in data and `p`, its walk, a world
@@ -762,10 +768,7 @@ mod tests {
         let order = KickOrder::parse("long").expect("a valid order");
         let (mut starts, mut kicking_for, mut longest) = (Vec::new(), 0, 0);
         for i in 0..300 {
-            let now = 10.0 + f64::from(i) * 0.02;
-            world.time = Some(now);
-            world.ball.relative = Some(Vector3::new(ball.x, ball.y, 0.0));
-            world.ball.last_seen = Some(now);
+            see_the_still_ball(&mut world, ball, i);
             if applied && kicking_for > 0 {
                 world.body.joints[JointId::LeftKneePitch] -= 0.01;
             }
