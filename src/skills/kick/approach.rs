@@ -183,22 +183,19 @@ pub fn approach_with_side(
     hint: Option<Side>,
 ) -> ApproachStep {
     let region = p.max_kick_angle_deg.to_radians();
-    // the foot path serves up to `region`; the robot turns for the rest
-    let kick_dir = direction.clamp(-region, region);
-    let side = approach_side(p, ball, direction, hint);
-    let sign = side.sign();
-    // a kick that sends the ball off the heading: face that much the other way
-    let turn_needed = direction - kick_dir - sign * tol.kick_angle;
-    let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
+    let KickFrame {
+        side,
+        sign,
+        turn_needed,
+        rel,
+        lateral,
+        d,
+    } = kick_frame(p, tol, stance, ball, direction, hint);
     let mut q = p.clone();
     q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
     q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
     let to_torso = Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
     let wanted = wanted_ball(&q, stance, sign, d) - to_torso;
-    // the ball relative to the kicking foot's contact point, kick frame
-    let contact = Vector2::new(0.0, sign * stance.foot_separation) + contact_offset(d) - to_torso;
-    let rel = Rotation2::new(-kick_dir) * (ball - contact);
-    let lateral = rel.y - tol.rel_desired_pos_y * sign;
     let in_box = rel.x >= tol.min_x
         && rel.x <= tol.max_x
         && lateral >= tol.min_y
@@ -250,6 +247,79 @@ pub fn approach_with_side(
         left: left * 0.7,
         turn,
     })
+}
+
+/// Where the ball lies for one approach decision: the kicking foot, its
+/// sign (+1 left), the turn still needed (rad), the ball relative to the
+/// kicking foot's contact point in the kick frame (m) and its lateral
+/// offset from the wanted line (m), and the foot path's direction.
+struct KickFrame {
+    side: Side,
+    sign: f64,
+    turn_needed: f64,
+    rel: Vector2<f64>,
+    lateral: f64,
+    d: Vector2<f64>,
+}
+
+fn kick_frame(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> KickFrame {
+    let region = p.max_kick_angle_deg.to_radians();
+    // the foot path serves up to `region`; the robot turns for the rest
+    let kick_dir = direction.clamp(-region, region);
+    let side = approach_side(p, ball, direction, hint);
+    let sign = side.sign();
+    // a kick that sends the ball off the heading: face that much the other way
+    let turn_needed = direction - kick_dir - sign * tol.kick_angle;
+    let d = Vector2::new(kick_dir.cos(), kick_dir.sin());
+    let to_torso = Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
+    // the ball relative to the kicking foot's contact point, kick frame
+    let contact = Vector2::new(0.0, sign * stance.foot_separation) + contact_offset(d) - to_torso;
+    let rel = Rotation2::new(-kick_dir) * (ball - contact);
+    let lateral = rel.y - tol.rel_desired_pos_y * sign;
+    KickFrame {
+        side,
+        sign,
+        turn_needed,
+        rel,
+        lateral,
+        d,
+    }
+}
+
+/// How far the ball lies off the precise place of `tol` (m along the kick
+/// line, + farther; m sideways, + outward) and how far the robot is turned
+/// off the kick pose (rad, + to the left): what the behaviour logs when a
+/// settled kick pose fails the precise check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaceOffsets {
+    pub along: f64,
+    pub outward: f64,
+    pub turn: f64,
+}
+
+/// The [`PlaceOffsets`] of one approach decision (arguments as
+/// [`approach_with_side`]).
+pub fn place_offsets(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    ball: Vector2<f64>,
+    direction: f64,
+    hint: Option<Side>,
+) -> PlaceOffsets {
+    let f = kick_frame(p, tol, stance, ball, direction, hint);
+    PlaceOffsets {
+        along: f.rel.x - tol.dist_to_ball - tol.place_dx,
+        outward: (f.lateral - tol.place_dy * f.sign) * f.sign,
+        turn: f.turn_needed,
+    }
 }
 
 /// The forward command that makes the walk go `forward` m/s near the ball:
@@ -437,6 +507,42 @@ mod tests {
                 panic!("kicked {side:?} while facing the wanted direction")
             };
             assert!(c.turn * sign < -0.05, "{side:?}: {c:?}");
+        }
+    }
+
+    /// The offsets off the precise place: zero at the wanted place, the
+    /// ball's move along the kick line and outward (either foot, mirrored),
+    /// and the turn still needed for an angled keyframe kick.
+    #[test]
+    fn place_offsets_say_where_the_ball_lies_off_the_precise_place() {
+        let (p, t, s) = setup();
+        let t = Tolerances {
+            place_dx: 0.0,
+            place_dy: 0.0,
+            ..t
+        };
+        for side in [Side::Left, Side::Right] {
+            let sign = side.sign();
+            let wanted = wanted_ball(&p, &s, sign, Vector2::new(1.0, 0.0))
+                - Vector2::new(s.torso_x, sign * s.foot_separation * 0.5);
+            let at = place_offsets(&p, &t, &s, wanted, 0.0, Some(side));
+            assert!(
+                at.along.abs() < 1e-9 && at.outward.abs() < 1e-9,
+                "{side:?} {at:?}"
+            );
+            assert!(at.turn.abs() < 1e-9, "{side:?} {at:?}");
+            let moved = wanted + Vector2::new(0.01, sign * 0.004);
+            let off = place_offsets(&p, &t, &s, moved, 0.0, Some(side));
+            assert!((off.along - 0.01).abs() < 1e-9, "{side:?} {off:?}");
+            assert!((off.outward - 0.004).abs() < 1e-9, "{side:?} {off:?}");
+            // an angled keyframe kick facing the wanted direction still
+            // has its angle to turn, away from the kicking foot's side
+            let angled = Tolerances {
+                kick_angle: 0.2,
+                ..t
+            };
+            let off = place_offsets(&p, &angled, &s, wanted, 0.0, Some(side));
+            assert!((off.turn + sign * 0.2).abs() < 1e-9, "{side:?} {off:?}");
         }
     }
 

@@ -8,7 +8,7 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use super::approach::{approach_side, approach_with_side, ApproachStep, Tolerances};
+use super::approach::{approach_side, approach_with_side, place_offsets, ApproachStep, Tolerances};
 use super::contact_speed;
 use super::long_kick::LongKickMotion;
 use super::parameters::KickParameters;
@@ -420,11 +420,22 @@ impl KickBehaviour {
                                 ),
                                 ApproachStep::Kick { .. }
                             );
+                        let off = place_offsets(
+                            p,
+                            &precise,
+                            self.skill.stance(),
+                            ball,
+                            relative,
+                            Some(side),
+                        );
                         if settled && fresh && !placed {
                             tracing::info!(
                                 time = now,
                                 ball_x = ball.x,
                                 ball_y = ball.y,
+                                along_m = off.along,
+                                outward_m = off.outward,
+                                turn_deg = off.turn.to_degrees(),
                                 "kick pose settled off the precise place: placing again"
                             );
                             self.misplaced += 1;
@@ -436,6 +447,9 @@ impl KickBehaviour {
                                 direction_deg = direction.to_degrees(),
                                 ball_x = ball.x,
                                 ball_y = ball.y,
+                                along_m = off.along,
+                                outward_m = off.outward,
+                                turn_deg = off.turn.to_degrees(),
                                 "kick start"
                             );
                             if let (Some(stretch), Some((motion, robot_type))) =
