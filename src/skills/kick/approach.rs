@@ -125,6 +125,14 @@ pub enum ApproachStep {
     Kick { side: Side, direction: f64 },
 }
 
+/// The direction the kick's own foot path serves for a wanted `direction`
+/// (rad, robot frame): up to `max_kick_angle_deg` either way; the robot
+/// turns for the rest.
+fn foot_path_direction(p: &KickParameters, direction: f64) -> f64 {
+    let region = p.max_kick_angle_deg.to_radians();
+    direction.clamp(-region, region)
+}
+
 /// The foot that kicks toward `direction` (robot frame) with the ball at
 /// `ball` (torso frame): the outside foot for angled kicks (no crossing of
 /// the legs), the ball's side for straight ones.
@@ -152,8 +160,7 @@ pub fn approach_side(
     direction: f64,
     hint: Option<Side>,
 ) -> Side {
-    let region = p.max_kick_angle_deg.to_radians();
-    let kick_dir = direction.clamp(-region, region);
+    let kick_dir = foot_path_direction(p, direction);
     match hint {
         Some(h) if kick_dir.abs() <= 0.15 && ball.y * h.sign() > -p.side_hysteresis => h,
         _ => kicking_side(kick_dir, ball),
@@ -270,9 +277,7 @@ fn kick_frame(
     direction: f64,
     hint: Option<Side>,
 ) -> KickFrame {
-    let region = p.max_kick_angle_deg.to_radians();
-    // the foot path serves up to `region`; the robot turns for the rest
-    let kick_dir = direction.clamp(-region, region);
+    let kick_dir = foot_path_direction(p, direction);
     let side = approach_side(p, ball, direction, hint);
     let sign = side.sign();
     // a kick that sends the ball off the heading: face that much the other way
