@@ -190,6 +190,7 @@ pub fn approach_with_side(
     hint: Option<Side>,
 ) -> ApproachStep {
     let region = p.max_kick_angle_deg.to_radians();
+    let frame = kick_frame(p, tol, stance, ball, direction, hint);
     let KickFrame {
         side,
         sign,
@@ -197,18 +198,19 @@ pub fn approach_with_side(
         rel,
         lateral,
         d,
-    } = kick_frame(p, tol, stance, ball, direction, hint);
+        to_torso,
+    } = frame;
     let mut q = p.clone();
     q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
     q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
-    let to_torso = Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
     let wanted = wanted_ball(&q, stance, sign, d) - to_torso;
+    let off = frame.offsets(tol);
     let in_box = rel.x >= tol.min_x
         && rel.x <= tol.max_x
         && lateral >= tol.min_y
         && lateral <= tol.max_y
-        && (rel.x - tol.dist_to_ball - tol.place_dx).abs() <= tol.place_x
-        && (lateral - tol.place_dy * sign).abs() <= tol.place_y;
+        && off.along.abs() <= tol.place_x
+        && off.outward.abs() <= tol.place_y;
     let angle_ok = turn_needed.abs() <= tol.kick_ang_error
         || (direction.abs() - region).abs() <= tol.kick_ang_region_error
             && turn_needed.abs() <= tol.kick_ang_region_error;
@@ -259,7 +261,9 @@ pub fn approach_with_side(
 /// Where the ball lies for one approach decision: the kicking foot, its
 /// sign (+1 left), the turn still needed (rad), the ball relative to the
 /// kicking foot's contact point in the kick frame (m) and its lateral
-/// offset from the wanted line (m), and the foot path's direction.
+/// offset from the wanted line (m), the foot path's direction, and the
+/// kicking foot's offset from the torso (m).
+#[derive(Clone, Copy)]
 struct KickFrame {
     side: Side,
     sign: f64,
@@ -267,6 +271,19 @@ struct KickFrame {
     rel: Vector2<f64>,
     lateral: f64,
     d: Vector2<f64>,
+    to_torso: Vector2<f64>,
+}
+
+impl KickFrame {
+    /// The ball off the precise place of `tol`: the one definition the
+    /// approach's check and the behaviour's log share.
+    fn offsets(&self, tol: &Tolerances) -> PlaceOffsets {
+        PlaceOffsets {
+            along: self.rel.x - tol.dist_to_ball - tol.place_dx,
+            outward: (self.lateral - tol.place_dy * self.sign) * self.sign,
+            turn: self.turn_needed,
+        }
+    }
 }
 
 fn kick_frame(
@@ -295,6 +312,7 @@ fn kick_frame(
         rel,
         lateral,
         d,
+        to_torso,
     }
 }
 
@@ -319,12 +337,7 @@ pub fn place_offsets(
     direction: f64,
     hint: Option<Side>,
 ) -> PlaceOffsets {
-    let f = kick_frame(p, tol, stance, ball, direction, hint);
-    PlaceOffsets {
-        along: f.rel.x - tol.dist_to_ball - tol.place_dx,
-        outward: (f.lateral - tol.place_dy * f.sign) * f.sign,
-        turn: f.turn_needed,
-    }
+    kick_frame(p, tol, stance, ball, direction, hint).offsets(tol)
 }
 
 /// The forward command that makes the walk go `forward` m/s near the ball:

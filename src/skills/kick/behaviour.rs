@@ -420,15 +420,19 @@ impl KickBehaviour {
                                 ),
                                 ApproachStep::Kick { .. }
                             );
-                        let off = place_offsets(
-                            p,
-                            &precise,
-                            self.skill.stance(),
-                            ball,
-                            relative,
-                            Some(side),
-                        );
+                        // for the two log lines below only
+                        let offsets = || {
+                            place_offsets(
+                                p,
+                                &precise,
+                                self.skill.stance(),
+                                ball,
+                                relative,
+                                Some(side),
+                            )
+                        };
                         if settled && fresh && !placed {
+                            let off = offsets();
                             tracing::info!(
                                 time = now,
                                 ball_x = ball.x,
@@ -441,6 +445,7 @@ impl KickBehaviour {
                             self.misplaced += 1;
                             self.in_pose = false;
                         } else if settled && fresh {
+                            let off = offsets();
                             tracing::info!(
                                 time = now,
                                 ?side,
