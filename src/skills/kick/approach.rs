@@ -234,8 +234,9 @@ pub fn approach_with_side(
     let far = err.norm() > 0.25;
     let gain = p.approach_gain;
     let speed = p.approach_speed;
-    if turn_needed.abs() > p.orbit_above_deg.to_radians() && ball.norm() < p.orbit_radius + 0.25 {
-        return orbit(p, ball, turn_needed);
+    let orbit_radius = (wanted.norm() + p.orbit_behind).max(p.orbit_radius);
+    if turn_needed.abs() > p.orbit_above_deg.to_radians() && ball.norm() < orbit_radius + 0.25 {
+        return orbit(p, ball, turn_needed, orbit_radius);
     }
     let (mut fwd, mut left) = (gain * err.x, gain * err.y);
     let n = (fwd * fwd + left * left).sqrt();
@@ -390,17 +391,19 @@ pub fn placement_back(
     }
 }
 
-/// A wide turn near the ball: walk around it on a circle of
-/// `orbit_radius`, facing it, the way that shrinks the turn still needed.
-/// Live, going straight for the turned pose pushed the ball (the line to it
-/// passes the ball) and circling at the pose's own distance fell
-/// (docs/BENCHMARKS.md, issue 7).
-fn orbit(p: &KickParameters, ball: Vector2<f64>, turn_needed: f64) -> ApproachStep {
+/// A wide turn near the ball: walk around it on a circle of `radius` m
+/// (torso centre to ball), facing it, the way that shrinks the turn still
+/// needed. Live, going straight for the turned pose pushed the ball (the
+/// line to it passes the ball) and circling at the pose's own distance fell
+/// (docs/BENCHMARKS.md, issue 7); circling inside the pose (a fixed 0.25 m
+/// against the long kick's 0.37 m, sessions 11-18) made the robot back into
+/// the pose from its near, outward edge (session 18's offsets log).
+fn orbit(p: &KickParameters, ball: Vector2<f64>, turn_needed: f64, radius: f64) -> ApproachStep {
     let r = -ball;
     let dist = r.norm().max(1e-6);
     let u = r / dist;
     let tangent = Vector2::new(-u.y, u.x) * turn_needed.signum();
-    let mut v = tangent * p.approach_speed + u * (p.orbit_radius - dist) * p.approach_gain;
+    let mut v = tangent * p.approach_speed + u * (radius - dist) * p.approach_gain;
     if v.norm() > p.approach_speed {
         v *= p.approach_speed / v.norm();
     }
@@ -479,7 +482,7 @@ mod tests {
     #[test]
     fn a_wide_turn_near_the_ball_orbits_it() {
         let (p, t, s) = setup();
-        let ball = Vector2::new(p.orbit_radius, 0.0);
+        let ball = Vector2::new(orbit_radius(&p, &t, &s), 0.0);
         for sign in [1.0, -1.0] {
             let ApproachStep::Walk(c) =
                 approach(&p, &t, &s, ball, sign * std::f64::consts::FRAC_PI_2)
@@ -502,6 +505,72 @@ mod tests {
         assert!(c.forward > 0.1, "{c:?}");
     }
 
+    /// The orbit's circle for a straight-ahead kick pose of `tol`: its torso
+    /// to ball distance plus `orbit_behind`.
+    fn orbit_radius(p: &KickParameters, tol: &Tolerances, s: &Stance) -> f64 {
+        let mut q = p.clone();
+        q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
+        q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
+        let pose = wanted_ball(&q, s, 1.0, Vector2::new(1.0, 0.0))
+            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        (pose.norm() + p.orbit_behind).max(p.orbit_radius)
+    }
+
+    /// The orbit circles behind the kick pose, whatever its distance: for
+    /// a pose 12 cm farther from the ball (the long kick's against the
+    /// pass's), a 90 deg kick with the ball at the near pose's circle backs
+    /// off to the farther circle, and holds its distance there.
+    #[test]
+    fn the_orbit_circles_behind_the_kick_pose() {
+        let (p, near, s) = setup();
+        let far = Tolerances {
+            dist_to_ball: near.dist_to_ball + 0.12,
+            ..near
+        };
+        let (r_near, r_far) = (orbit_radius(&p, &near, &s), orbit_radius(&p, &far, &s));
+        assert!(r_far > r_near + 0.1, "{r_near} {r_far}");
+        let forward = |tol: &Tolerances, d: f64| {
+            let ApproachStep::Walk(c) = approach(
+                &p,
+                tol,
+                &s,
+                Vector2::new(d, 0.0),
+                std::f64::consts::FRAC_PI_2,
+            ) else {
+                panic!("no kick before the turn")
+            };
+            c.forward
+        };
+        assert!(forward(&far, r_near) < -0.05, "{}", forward(&far, r_near));
+        assert!(forward(&far, r_far).abs() < 1e-9);
+        assert!(forward(&near, r_near).abs() < 1e-9);
+    }
+
+    /// With a negative `orbit_behind` the fixed `orbit_radius` is the
+    /// circle, for any pose.
+    #[test]
+    fn a_negative_orbit_behind_keeps_the_fixed_circle() {
+        let (mut p, near, s) = setup();
+        p.orbit_behind = -0.5;
+        let far = Tolerances {
+            dist_to_ball: near.dist_to_ball + 0.12,
+            ..near
+        };
+        for tol in [near, far] {
+            assert_eq!(orbit_radius(&p, &tol, &s), p.orbit_radius);
+            let ApproachStep::Walk(c) = approach(
+                &p,
+                &tol,
+                &s,
+                Vector2::new(p.orbit_radius, 0.0),
+                -std::f64::consts::FRAC_PI_2,
+            ) else {
+                panic!("no kick before the turn")
+            };
+            assert!(c.forward.abs() < 1e-9, "{c:?}");
+        }
+    }
+
     /// A kick that sends the ball off the heading (outward, toward the
     /// kicking foot's side): with the ball at the wanted place in front of
     /// the left foot, the robot kicks once it faces the wanted direction
@@ -510,7 +579,9 @@ mod tests {
     #[test]
     fn an_angled_keyframe_kick_faces_away_by_its_angle() {
         let (p, t, s) = setup();
-        let a = 0.4;
+        // below orbit_above_deg: a wider turn at the pose orbits instead
+        let a = 0.3;
+        assert!(a < p.orbit_above_deg.to_radians());
         let t = Tolerances { kick_angle: a, ..t };
         for side in [Side::Left, Side::Right] {
             let sign = side.sign();

@@ -96,10 +96,15 @@ pub struct KickParameters {
     /// Taken off the approach's forward command near a standstill (faded
     /// out toward `approach_speed`), m/s: the walk creeps forward there.
     pub approach_forward_bias: f64,
-    /// Turns wider than this near the ball walk around it, deg, on a
-    /// circle of this radius (torso centre to ball), m.
+    /// Turns wider than `orbit_above_deg` near the ball walk around it,
+    /// facing it, on a circle (torso centre to ball) `orbit_behind` m wider
+    /// than the kick pose's own distance, and at least `orbit_radius` m:
+    /// the orbit ends behind the pose, and the funnel brings the robot in
+    /// forward, the way a straight kick comes in. A negative
+    /// `orbit_behind` lets the fixed circle win.
     pub orbit_above_deg: f64,
     pub orbit_radius: f64,
+    pub orbit_behind: f64,
     /// The final placement's funnel (thesis §4.4's tolerances reached
     /// without touching the ball): the torso may be off the kick pose's
     /// line sideways by `place_y_error` plus `place_slope` per metre it is
@@ -392,6 +397,9 @@ impl KickParameters {
         ];
         if !(self.orbit_radius.is_finite() && (0.1..=1.0).contains(&self.orbit_radius)) {
             return Err("orbit_radius: must be in [0.1, 1] m".to_owned());
+        }
+        if !(self.orbit_behind.is_finite() && (-0.5..=0.5).contains(&self.orbit_behind)) {
+            return Err("orbit_behind: must be in [-0.5, 0.5] m".to_owned());
         }
         if !(self.place_slope.is_finite() && (0.05..=10.0).contains(&self.place_slope)) {
             return Err("place_slope: must be in [0.05, 10] (m sideways per m behind)".to_owned());
