@@ -198,12 +198,8 @@ pub fn approach_with_side(
         rel,
         lateral,
         d,
-        to_torso,
     } = frame;
-    let mut q = p.clone();
-    q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
-    q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
-    let wanted = wanted_ball(&q, stance, sign, d) - to_torso;
+    let wanted = precise_ball(p, tol, stance, sign, d);
     let off = frame.offsets(tol);
     let in_box = rel.x >= tol.min_x
         && rel.x <= tol.max_x
@@ -259,11 +255,28 @@ pub fn approach_with_side(
     })
 }
 
+/// The ball's place in the torso frame when the torso stands in the kick
+/// pose for the foot on side `sign` (+1 left) and the foot path's
+/// direction `d` (unit): the precise place of `tol` (its `place_dx` and
+/// `place_dy` moved), the place the approach aims at.
+pub fn precise_ball(
+    p: &KickParameters,
+    tol: &Tolerances,
+    stance: &Stance,
+    sign: f64,
+    d: Vector2<f64>,
+) -> Vector2<f64> {
+    let mut q = p.clone();
+    q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
+    q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
+    wanted_ball(&q, stance, sign, d)
+        - Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5)
+}
+
 /// Where the ball lies for one approach decision: the kicking foot, its
 /// sign (+1 left), the turn still needed (rad), the ball relative to the
 /// kicking foot's contact point in the kick frame (m) and its lateral
-/// offset from the wanted line (m), the foot path's direction, and the
-/// kicking foot's offset from the torso (m).
+/// offset from the wanted line (m), and the foot path's direction.
 #[derive(Clone, Copy)]
 struct KickFrame {
     side: Side,
@@ -272,7 +285,6 @@ struct KickFrame {
     rel: Vector2<f64>,
     lateral: f64,
     d: Vector2<f64>,
-    to_torso: Vector2<f64>,
 }
 
 impl KickFrame {
@@ -313,7 +325,6 @@ fn kick_frame(
         rel,
         lateral,
         d,
-        to_torso,
     }
 }
 
@@ -508,11 +519,7 @@ mod tests {
     /// The orbit's circle for a straight-ahead kick pose of `tol`: its torso
     /// to ball distance plus `orbit_behind`.
     fn orbit_radius(p: &KickParameters, tol: &Tolerances, s: &Stance) -> f64 {
-        let mut q = p.clone();
-        q.dist_to_ball = tol.dist_to_ball + tol.place_dx;
-        q.rel_desired_pos_y = tol.rel_desired_pos_y + tol.place_dy;
-        let pose = wanted_ball(&q, s, 1.0, Vector2::new(1.0, 0.0))
-            - Vector2::new(s.torso_x, s.foot_separation * 0.5);
+        let pose = precise_ball(p, tol, s, 1.0, Vector2::new(1.0, 0.0));
         (pose.norm() + p.orbit_behind).max(p.orbit_radius)
     }
 

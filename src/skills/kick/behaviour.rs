@@ -657,10 +657,9 @@ mod tests {
 
     use super::{long_tolerances, pass_tolerances, KickBehaviour, KickKind, KickOrder};
     use crate::protocol::RobotType;
-    use crate::skills::kick::approach::{approach, ApproachStep};
+    use crate::skills::kick::approach::{approach, precise_ball, ApproachStep};
     use crate::skills::kick::long_kick::LongKickMotion;
     use crate::skills::kick::parameters::{KickParameterSet, KickParameters};
-    use crate::skills::kick::path::wanted_ball;
     use crate::skills::kick::run_up::MAX_WAIT;
     use crate::skills::kick::skill::KickSkill;
     use crate::skills::stand::StandPose;
@@ -754,12 +753,7 @@ mod tests {
         let tolerances = long_tolerances(p, [0.0; 8]);
         // the ball where the long kick's pose wants it, right foot
         let stance = *skill.stance();
-        let mut q = p.clone();
-        q.dist_to_ball = tolerances.dist_to_ball + tolerances.place_dx;
-        q.rel_desired_pos_y = tolerances.rel_desired_pos_y + tolerances.place_dy;
-        let sign = -1.0;
-        let ball = wanted_ball(&q, &stance, sign, Vector2::new(1.0, 0.0))
-            - Vector2::new(stance.torso_x, sign * stance.foot_separation * 0.5);
+        let ball = precise_ball(p, &tolerances, &stance, -1.0, Vector2::new(1.0, 0.0));
         assert!(
             matches!(
                 approach(p, &tolerances, &stance, ball, 0.0),
