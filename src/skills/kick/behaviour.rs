@@ -11,7 +11,7 @@ use nalgebra::{Vector2, Vector3};
 use super::approach::{approach_side, approach_with_side, place_offsets, ApproachStep, Tolerances};
 use super::contact_speed;
 use super::long_kick::LongKickMotion;
-use super::parameters::KickParameters;
+use super::parameters::{KickParameters, PlaceWindow};
 use super::run_up::{RunUp, RunUpStep};
 use super::skill::{KickKind, KickSkill};
 use crate::protocol::{Joints, RobotType};
@@ -358,12 +358,14 @@ impl KickBehaviour {
                 let heading = world.torso_heading().unwrap_or(0.0);
                 let relative = wrap(order.direction - heading);
                 let stretch = self.keyframe_stretch(order.kind);
-                let mut tolerances = match (stretch, order.kind) {
-                    (Some(_), KickKind::Long) => self.long_tolerances,
-                    (Some(_), KickKind::Pass { .. }) => self.pass_tolerances,
-                    (None, _) => self.tolerances,
-                };
                 let p = self.skill.parameters();
+                let (mut tolerances, retries) = match (stretch, order.kind) {
+                    (Some(_), KickKind::Long) => (self.long_tolerances, p.place_retries),
+                    (Some(_), KickKind::Pass { .. }) => {
+                        (self.pass_tolerances, p.pass_place().retries)
+                    }
+                    (None, _) => (self.tolerances, p.place_retries),
+                };
                 // the precise place, checked once settled
                 let precise = tolerances;
                 if self.misplaced == 0 {
@@ -408,7 +410,7 @@ impl KickBehaviour {
                             KickKind::Pass { .. } => p.pass_settle(),
                         };
                         let settled = self.standing_since.is_some_and(|s| now - s >= settle);
-                        let placed = self.misplaced >= p.place_retries
+                        let placed = self.misplaced >= retries
                             || matches!(
                                 approach_with_side(
                                     p,
@@ -593,23 +595,28 @@ fn log_body(
 /// tighter, the last corrections pushed the ball (docs/BENCHMARKS.md,
 /// issue 7).
 fn long_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
-    keyframe_tolerances(
-        p,
-        [
-            p.long_dist_to_ball,
-            p.long_rel_desired_pos_y,
-            p.long_kick_angle_deg,
-        ],
-        deltas,
-    )
+    keyframe_tolerances(p, long_place(p), p.place_window(), deltas)
 }
 
-/// The keyframe passes' box: the long kick's, or at `keyframe_pass_place`.
+/// The long kick's ball place `[distance to ball m, lateral place m, kick
+/// angle deg]`.
+fn long_place(p: &KickParameters) -> [f64; 3] {
+    [
+        p.long_dist_to_ball,
+        p.long_rel_desired_pos_y,
+        p.long_kick_angle_deg,
+    ]
+}
+
+/// The keyframe passes' box: at the long kick's place or at
+/// `keyframe_pass_place`, within the passes' own place window
+/// (`pass_place_window`).
 fn pass_tolerances(p: &KickParameters, deltas: [f64; 8]) -> Tolerances {
-    match p.keyframe_pass_place[..] {
-        [d, y, a] => keyframe_tolerances(p, [d, y, a], deltas),
-        _ => long_tolerances(p, deltas),
-    }
+    let place = match p.keyframe_pass_place[..] {
+        [d, y, a] => [d, y, a],
+        _ => long_place(p),
+    };
+    keyframe_tolerances(p, place, p.pass_place(), deltas)
 }
 
 /// The keyframe kick's cycle (counting its first as 1) by which the legs
@@ -631,8 +638,13 @@ fn late_start(start: &Joints<f64>, now: &Joints<f64>) -> bool {
 }
 
 /// A keyframe kick's box with its ball place `[distance to ball m, lateral
-/// place m, kick angle deg]`.
-fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) -> Tolerances {
+/// place m, kick angle deg]` and its place window.
+fn keyframe_tolerances(
+    p: &KickParameters,
+    place: [f64; 3],
+    window: PlaceWindow,
+    deltas: [f64; 8],
+) -> Tolerances {
     let [dist, y, angle_deg] = place;
     let base = Tolerances::from_parameters(p);
     Tolerances {
@@ -644,7 +656,9 @@ fn keyframe_tolerances(p: &KickParameters, place: [f64; 3], deltas: [f64; 8]) ->
         max_y: p.long_max_y_error,
         kick_ang_error: p.long_kick_ang_error_deg.to_radians(),
         kick_angle: angle_deg.to_radians(),
-        place_dx: p.place_dx,
+        place_x: window.x_error,
+        place_y: window.y_error,
+        place_dx: window.dx,
         place_dy: p.place_dy,
         ..base
     }
@@ -847,6 +861,84 @@ mod tests {
                 && kicked <= walked + p.run_up_time + MAX_WAIT + 0.05,
             "walked at {walked} s, kicked at {kicked} s"
         );
+    }
+
+    /// The cycle (from t = 10 s, 0.02 s each, 300 in all) at which `order`
+    /// began its keyframe kick, with the ball `nearer` m nearer than the
+    /// long kick's precise place (straight, type 0, `p`); `None`: no kick.
+    fn keyframe_start_with_the_ball_nearer(
+        p: &KickParameters,
+        order: &str,
+        nearer: f64,
+    ) -> Option<u32> {
+        let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(p);
+        let ball = ball - Vector2::new(nearer, 0.0);
+        let order = KickOrder::parse(order).expect("a valid order");
+        (0..300).find(|&i| {
+            see_the_still_ball(&mut world, ball, i);
+            behaviour.step(&order, &world, &mut walk, None);
+            behaviour.kicking()
+        })
+    }
+
+    /// A pass settled within its own wider place window
+    /// (`pass_place_window`) kicks; the long kick with the ball as far off
+    /// its own narrower window places again; without a window of its own
+    /// the pass places again too.
+    #[test]
+    fn a_pass_keeps_its_own_place_window() {
+        let mut p = type0_parameters();
+        p.long_kick_angle_deg = 0.0;
+        p.long_keyframe = true;
+        p.run_up_time = 0.0;
+        p.keyframe_pass_place.clear();
+        p.place_dx = 0.0;
+        p.place_x_error = 0.005;
+        p.place_retries = 3;
+        p.pass_place_window = vec![0.0, 0.03, p.place_y_error, 1.0];
+        let nearer = 0.01;
+        let pass = keyframe_start_with_the_ball_nearer(&p, "pass:5", nearer);
+        let start = pass.expect("the pass within its window never kicked");
+        let settle = f64::from(start) * 0.02;
+        assert!(
+            settle >= p.pass_settle() && settle <= p.pass_settle() + 0.2,
+            "the pass began {settle} s in (settle {} s)",
+            p.pass_settle()
+        );
+        let long = keyframe_start_with_the_ball_nearer(&p, "long", nearer);
+        assert_eq!(long, None, "the long kick off its window kicked");
+        // no retries: the first settled pose kicks, however far off
+        p.pass_place_window = vec![0.0, 0.005, p.place_y_error, 0.0];
+        let no_retries = keyframe_start_with_the_ball_nearer(&p, "pass:5", nearer);
+        assert!(no_retries.is_some(), "a pass with no retries placed again");
+        p.pass_place_window.clear();
+        let shared = keyframe_start_with_the_ball_nearer(&p, "pass:5", nearer);
+        assert_eq!(shared, None, "the pass off the long kick's window kicked");
+        // and within the long kick's window both kick
+        assert!(keyframe_start_with_the_ball_nearer(&p, "long", 0.003).is_some());
+        assert!(keyframe_start_with_the_ball_nearer(&p, "pass:5", 0.003).is_some());
+    }
+
+    /// The passes' box takes the passes' place window, the long kick's its
+    /// own.
+    #[test]
+    fn the_passes_box_takes_their_own_place_window() {
+        let mut p = type0_parameters();
+        p.place_dx = -0.004;
+        p.place_x_error = 0.009;
+        p.pass_place_window = vec![0.01, 0.03, 0.02, 1.0];
+        let (pass, long) = (pass_tolerances(&p, [0.0; 8]), long_tolerances(&p, [0.0; 8]));
+        assert_eq!(
+            (pass.place_dx, pass.place_x, pass.place_y),
+            (0.01, 0.03, 0.02)
+        );
+        assert_eq!(
+            (long.place_dx, long.place_x, long.place_y),
+            (-0.004, 0.009, p.place_y_error)
+        );
+        p.pass_place_window.clear();
+        let pass = pass_tolerances(&p, [0.0; 8]);
+        assert_eq!((pass.place_dx, pass.place_x), (-0.004, 0.009));
     }
 
     /// The keyframe kick's box: its own ball place and lateral tolerance,

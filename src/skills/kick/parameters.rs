@@ -126,6 +126,16 @@ pub struct KickParameters {
     /// coasts into it); after this many settled poses off it, the hold box
     /// suffices.
     pub place_retries: u32,
+    /// The keyframe passes' own place window when it is not the long
+    /// kick's: `[place_dx m, place_x_error m, place_y_error m,
+    /// place_retries]`. A long kick whose travel turns on a few mm of the
+    /// ball's place (the rising step: docs/BENCHMARKS.md, issue 7, session
+    /// 18) wants a narrow window and retries; a pass played by another
+    /// motion may not (type 3's pass with its rising step's window reached
+    /// the ball in 10.5 s against 4.5 s, session 20). Empty (or absent):
+    /// the long kick's window.
+    #[serde(default)]
+    pub pass_place_window: Vec<f64>,
     pub place_turn_back: f64,
     pub place_max_back: f64,
     /// A straight kick keeps the foot it approached with until the ball
@@ -175,6 +185,18 @@ pub enum RunUpSwing {
     Kicking,
 }
 
+/// Where a keyframe kick's settled ball must lie before it starts
+/// (`KickParameters::place_x_error` and its neighbours): the place moved
+/// `dx` farther, within `x_error` along and `y_error` sideways; after
+/// `retries` settled poses off it, the hold box suffices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaceWindow {
+    pub dx: f64,
+    pub x_error: f64,
+    pub y_error: f64,
+    pub retries: u32,
+}
+
 /// The eight motion parameters of thesis §2.3.1.1, in the order of a
 /// definition file's `KickParameters` values.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -200,6 +222,31 @@ impl KickParameters {
             .first()
             .copied()
             .unwrap_or(self.settle_time)
+    }
+
+    /// The long kick's place window (and the IK kick's).
+    pub fn place_window(&self) -> PlaceWindow {
+        PlaceWindow {
+            dx: self.place_dx,
+            x_error: self.place_x_error,
+            y_error: self.place_y_error,
+            retries: self.place_retries,
+        }
+    }
+
+    /// The keyframe passes' place window: `pass_place_window`, or the long
+    /// kick's when that is empty.
+    pub fn pass_place(&self) -> PlaceWindow {
+        match self.pass_place_window[..] {
+            // validate() keeps retries a whole number in [0, 20]
+            [dx, x_error, y_error, retries] => PlaceWindow {
+                dx,
+                x_error,
+                y_error,
+                retries: retries as u32,
+            },
+            _ => self.place_window(),
+        }
     }
 
     /// The eight motion parameters as a definition file lists them.
@@ -371,6 +418,25 @@ impl KickParameters {
         {
             return Err("pass_settle_time: [] or [s], s in [0, 3]".to_owned());
         }
+        let window_ok = match self.pass_place_window[..] {
+            [] => true,
+            [dx, x, y, r] => {
+                dx.is_finite()
+                    && (-0.1..=0.1).contains(&dx)
+                    && (0.0..=0.1).contains(&x)
+                    && (0.0..=0.1).contains(&y)
+                    && (0.0..=20.0).contains(&r)
+                    && r.fract() == 0.0
+            }
+            _ => false,
+        };
+        if !window_ok {
+            return Err(
+                "pass_place_window: [] or [place_dx in [-0.1, 0.1] m, place_x_error and \
+                 place_y_error in [0, 0.1] m, place_retries a whole number in [0, 20]]"
+                    .to_owned(),
+            );
+        }
         let rest = [
             self.long_dist_to_ball,
             self.long_rel_desired_pos_y,
@@ -488,6 +554,38 @@ mod tests {
     /// The built-in file with `line` in its `[type.0]` block.
     fn with_type0(line: &str) -> String {
         crate::data_file::with_type_line(DEFAULT_KICK_TOML, 0, line)
+    }
+
+    /// The passes' place window is optional, read as four values and
+    /// checked; without it a pass takes the long kick's window.
+    #[test]
+    fn pass_place_window_is_optional_and_checked() {
+        let builtin = KickParameterSet::builtin();
+        let t0 = builtin.for_type(RobotType::ALL[0]);
+        assert_eq!(t0.pass_place(), t0.place_window());
+        let text = with_type0("pass_place_window = [-0.02, 0.03, 0.02, 1.0]");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        let p = set.for_type(RobotType::ALL[0]);
+        assert_eq!(
+            p.pass_place(),
+            PlaceWindow {
+                dx: -0.02,
+                x_error: 0.03,
+                y_error: 0.02,
+                retries: 1
+            }
+        );
+        assert_eq!(p.place_window(), t0.place_window());
+        for bad in [
+            "pass_place_window = [0.0, 0.03, 0.02]",
+            "pass_place_window = [0.0, 0.03, 0.02, 1.5]",
+            "pass_place_window = [0.0, -0.03, 0.02, 1.0]",
+            "pass_place_window = [0.5, 0.03, 0.02, 1.0]",
+            "pass_place_window = [0.0, 0.03, 0.02, 21.0]",
+        ] {
+            let e = KickParameterSet::parse(Path::new("k.toml"), &with_type0(bad)).unwrap_err();
+            assert!(e.to_string().contains("pass_place_window"), "{bad}: {e}");
+        }
     }
 
     /// A type's keyframe pass place is optional, read as a triple and
