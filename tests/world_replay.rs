@@ -66,8 +66,8 @@ fn marks(line: &str) -> usize {
     n
 }
 
-fn score(dir: &Path, f: &mut Figures) -> String {
-    let server = std::fs::read_to_string(dir.join("server.sexp")).expect("server.sexp");
+/// A recording's truth lines and the replay's lines for it.
+fn truth_and_replay(dir: &Path) -> (Vec<Value>, Vec<Value>) {
     let truth: Vec<Value> = std::fs::read_to_string(dir.join("truth.jsonl"))
         .expect("truth.jsonl")
         .lines()
@@ -80,6 +80,12 @@ fn score(dir: &Path, f: &mut Figures) -> String {
         .lines()
         .map(|l| serde_json::from_str(l).expect("replay line is JSON"))
         .collect();
+    (truth, est)
+}
+
+fn score(dir: &Path, f: &mut Figures) -> String {
+    let server = std::fs::read_to_string(dir.join("server.sexp")).expect("server.sexp");
+    let (truth, est) = truth_and_replay(dir);
     let by_i: std::collections::HashMap<u64, &Value> = est
         .iter()
         .filter_map(|e| Some((e.get("i")?.as_u64()?, e)))
@@ -234,4 +240,61 @@ fn replay_prints_the_schema_on_every_line() {
     assert!(lines
         .iter()
         .any(|e| e["teammates"].as_array().is_some_and(|o| !o.is_empty())));
+}
+
+/// The vision's calibration offset (`world::vision_offset`), estimated from
+/// the own limbs, against the truth: the localized camera takes the offset
+/// in (every landmark carries it), so over a match's moving views the mean
+/// of true minus localized camera position is the offset, x and y (the
+/// kinematic height holds z). The match recordings, where the robot walks
+/// and turns; a standing scan keeps its own few-mm localization bias.
+#[test]
+fn the_vision_offset_matches_the_localization_bias_in_a_match() {
+    let mut dirs = vec![common::fixtures().join("ut_2_t0")];
+    if let Some(root) = common::shared_recordings() {
+        for d in recording_dirs(&root) {
+            if d.to_string_lossy().contains("/match/") {
+                dirs.push(d);
+            }
+        }
+    }
+    for dir in dirs {
+        let (truth, est) = truth_and_replay(&dir);
+        let (mut sum, mut n) = ([0.0; 2], 0.0);
+        for (e, t) in est.iter().zip(&truth) {
+            let (Some(c), Some(m)) = (vec3(&e["camera"]), vec3(&t["mypos"])) else {
+                continue;
+            };
+            let good = e["vision"].as_bool() == Some(true)
+                && e["marks"].as_u64().is_some_and(|k| k >= 4)
+                && m[2] > 0.45;
+            let d = [m[0] - c[0], m[1] - c[1]];
+            if good && d[0].abs() < 0.1 && d[1].abs() < 0.1 {
+                sum[0] += d[0];
+                sum[1] += d[1];
+                n += 1.0;
+            }
+        }
+        assert!(n >= 50.0, "{}: {n} views", dir.display());
+        let bias = [sum[0] / n, sum[1] / n];
+        let last = est.last().expect("lines");
+        let offset = vec3(&last["vision_offset"]).expect("vision_offset");
+        assert!(
+            last["vision_offset_sightings"]
+                .as_u64()
+                .is_some_and(|k| k >= 50),
+            "{}: {last}",
+            dir.display()
+        );
+        let miss = (offset[0] - bias[0]).hypot(offset[1] - bias[1]);
+        println!(
+            "{}: localization bias {:.2} {:.2} mm, vision offset {:.2} {:.2} mm",
+            dir.display(),
+            1000.0 * bias[0],
+            1000.0 * bias[1],
+            1000.0 * offset[0],
+            1000.0 * offset[1]
+        );
+        assert!(miss < 0.0015, "{}: {miss} m off", dir.display());
+    }
 }

@@ -55,6 +55,10 @@ pub struct ReplayLine<'a> {
     /// Distance (m) and angle (deg) the last vision solve moved the camera
     /// from its prediction.
     pub innovation: Option<[f64; 2]>,
+    /// The vision's calibration offset estimated so far (team frame, m)
+    /// and the own-limb sightings behind it (`world::vision_offset`).
+    pub vision_offset: [f64; 3],
+    pub vision_offset_sightings: usize,
 }
 
 /// A player in a replay line.
@@ -195,6 +199,11 @@ pub fn replay(dir: &Path, out: &mut impl Write) -> std::io::Result<ReplaySummary
             our_play_mode: world.game.play_mode().map(|m| m.name()),
             vision: world.had_vision,
             marks: world.marks,
+            vision_offset: {
+                let e = world.vision_offset.offset();
+                [round(e.x, 5), round(e.y, 5), round(e.z, 5)]
+            },
+            vision_offset_sightings: world.vision_offset.sightings().0,
             innovation: world
                 .localizer
                 .innovation

@@ -17,6 +17,7 @@
 
 pub mod angle;
 pub mod ball;
+pub mod ball_sighting;
 pub mod body;
 pub mod field;
 pub mod game;
@@ -24,18 +25,21 @@ pub mod kinematics;
 pub mod localization;
 pub mod players;
 pub mod robot_model;
+pub mod vision_offset;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use smallvec::SmallVec;
 
 use self::ball::{Ball, BallMeasurement};
 use self::body::{Body, FALLEN_HEAD_HEIGHT, GRAVITY};
+use self::field::BALL_RADIUS;
 use self::game::Game;
 use self::kinematics::Pose;
 use self::localization::{heading, Localizer, Observations};
 use self::players::Players;
 use self::robot_model::{Body as BodyId, RobotModel};
-use crate::protocol::{JointId, Perception, RobotType, Side};
+use self::vision_offset::VisionOffset;
+use crate::protocol::{BodyPart, JointId, Perception, RobotType, SeenPlayer, Side};
 
 /// Torso centre height right after a beam or init, m (protocol.md §3).
 pub const BEAM_TORSO_HEIGHT: f64 = 0.4;
@@ -59,6 +63,8 @@ pub struct World {
     pub ball: Ball,
     pub players: Players,
     pub game: Game,
+    /// The server's fixed error on every seen point, from the own limbs.
+    pub vision_offset: VisionOffset,
     /// Simulator time of the last perception, s.
     pub time: Option<f64>,
     /// Whether the last perception carried vision.
@@ -102,6 +108,7 @@ impl World {
             ball: Ball::default(),
             players: Players::default(),
             game,
+            vision_offset: VisionOffset::default(),
             time: None,
             had_vision: false,
             marks: 0,
@@ -193,6 +200,10 @@ impl World {
             }
             if self.localizer.valid {
                 let camera = self.localizer.camera;
+                // upright and quiet: the camera's rotation is trusted
+                if !self.fallen && self.body.gyro.norm() < 1.0 {
+                    self.observe_own_limbs(&v.players, &camera.rot);
+                }
                 if let Some(b) = v.ball.filter(localization::polar_ok) {
                     self.observe_ball(&camera, &b);
                 }
@@ -225,6 +236,8 @@ impl World {
         self.last_torso_rot = self.body.orientation.rotation();
         self.ball = Ball::default();
         self.players = Players::default();
+        // estimated in the old frame: measured again in the new one
+        self.vision_offset = VisionOffset::default();
     }
 
     /// Leg odometry and IMU: carries the torso pose one cycle.
@@ -250,13 +263,59 @@ impl World {
         self.last_torso_rot = rot;
     }
 
+    /// The own lower arms and feet in view: each sighting against forward
+    /// kinematics measures the vision's calibration offset
+    /// ([`vision_offset`]). Only with the own team and number known.
+    fn observe_own_limbs(&mut self, seen: &[SeenPlayer<'_>], camera_rot: &Matrix3<f64>) {
+        let (Some(team), Some(unum)) = (self.game.team_name.as_deref(), self.game.unum) else {
+            return;
+        };
+        let Some(own) = seen.iter().find(|s| s.team == team && s.unum == unum) else {
+            return;
+        };
+        let cam_t = *self.body.camera_in_torso();
+        for (part, body) in [
+            (BodyPart::LeftLowerArm, BodyId::LeftLowerArm),
+            (BodyPart::RightLowerArm, BodyId::RightLowerArm),
+            (BodyPart::LeftFoot, BodyId::LeftFoot),
+            (BodyPart::RightFoot, BodyId::RightFoot),
+        ] {
+            if let Some(polar) = own.part(part) {
+                let in_camera = cam_t.rot.transpose() * (self.body.part(body).pos - cam_t.pos);
+                self.vision_offset.observe(&polar, &in_camera, camera_rot);
+            }
+        }
+    }
+
     fn observe_ball(&mut self, camera: &Pose, b: &crate::protocol::Polar) {
-        let c = b.to_camera_cartesian();
-        let pos = camera.transform(&c);
+        let seen = b.to_camera_cartesian();
+        // the server's calibration offset (vision_offset), camera frame
+        let offset = camera.rot.transpose() * self.vision_offset.offset();
+        let cam_t = *self.body.camera_in_torso();
+        let on_feet = self.body.foot_load(true) + self.body.foot_load(false) > 5.0;
+        let up = cam_t.rot.transpose() * self.body.orientation.up_in_torso();
+        // on the feet, the ground decides the distance within its rounding
+        // (ball_sighting); the seen point is the true one plus the offset
+        let ranged = (on_feet && b.distance > 0.0)
+            .then(|| {
+                ball_sighting::ground_distance(
+                    &(seen / b.distance),
+                    &up,
+                    self.body.head_height,
+                    BALL_RADIUS + offset.dot(&up),
+                    b.distance,
+                )
+            })
+            .flatten()
+            .map_or(seen, |d| seen * (d / b.distance));
+        let c = ranged - offset;
+        // the localized camera has taken the offset in already (every
+        // landmark carries it: the pose fits them shifted by it), so the
+        // team-frame point is the seen one from there
+        let pos = camera.transform(&ranged);
         let d = b.distance;
         // Bearing noise plus what the pose is likely off by.
         let sigma = (0.0026 * d).hypot(0.01 + 0.004 * d);
-        let cam_t = self.body.camera_in_torso();
         self.ball.observe(
             &BallMeasurement {
                 pos,
