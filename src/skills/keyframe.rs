@@ -496,6 +496,29 @@ impl Motion {
         m
     }
 
+    /// This motion with the joints of the first frame named `name` changed
+    /// by `edit` (radians, as the file's frame names them before per-type
+    /// overrides, which stay as they are); unchanged when `edit` returns
+    /// false or no frame has the name.
+    pub fn with_frame_edited(
+        &self,
+        name: &str,
+        edit: impl FnOnce(&mut Joints<Option<f64>>) -> bool,
+    ) -> Motion {
+        let mut m = self.clone();
+        if let Some(f) = m
+            .frames
+            .iter_mut()
+            .find(|f| f.name.as_deref() == Some(name))
+        {
+            let mut joints = f.joints;
+            if edit(&mut joints) {
+                f.joints = joints;
+            }
+        }
+        m
+    }
+
     /// Total duration for a type, s.
     pub fn duration(&self, robot_type: RobotType) -> f64 {
         self.frames

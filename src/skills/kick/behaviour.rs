@@ -127,6 +127,13 @@ pub struct KickBehaviour {
     /// pose wants the precise place too; from `place_retries` on, the hold
     /// box suffices again (no endless re-placing).
     misplaced: u32,
+    /// The keyframe kick under way started late and stood again
+    /// ([`late_start`]): the next start plays the motion as written, without
+    /// the step fit (live, type 1: 2 of 5 fitted kicks after a late start
+    /// fell, none of 4 unfitted ones; docs/BENCHMARKS.md, issue 7, session 21).
+    restarted: bool,
+    /// The step fit of the last long kick started, m ([`super::step_fit`]).
+    last_step_fit: f64,
 }
 
 impl KickBehaviour {
@@ -145,6 +152,8 @@ impl KickBehaviour {
             side: None,
             in_pose: false,
             misplaced: 0,
+            restarted: false,
+            last_step_fit: 0.0,
         }
     }
 
@@ -279,6 +288,7 @@ impl KickBehaviour {
                         KeyframeCycle::Run(targets, speeds) => return (targets, Some(speeds)),
                         KeyframeCycle::Late => {
                             // back in the kick pose: it settles anew first
+                            self.restarted = true;
                             self.state = State::Approach;
                             self.standing_since = Some(now);
                         }
@@ -333,6 +343,7 @@ impl KickBehaviour {
                     self.side = None;
                     self.in_pose = false;
                     self.misplaced = 0;
+                    self.restarted = false;
                 }
                 (stand(walk), None)
             }
@@ -468,7 +479,21 @@ impl KickBehaviour {
                                     return self.step(order, world, walk, gyro);
                                 }
                                 self.keyframe = Some(match order.kind {
-                                    KickKind::Long => motion.long_player(*robot_type, side),
+                                    KickKind::Long => {
+                                        let lengthening = p
+                                            .step_fit()
+                                            .filter(|_| !self.restarted)
+                                            .map_or(0.0, |f| f.lengthening(off.along));
+                                        self.last_step_fit = lengthening;
+                                        if lengthening != 0.0 {
+                                            tracing::info!(
+                                                time = now,
+                                                lengthening_m = lengthening,
+                                                "long kick step fitted"
+                                            );
+                                        }
+                                        motion.long_player_fitted(*robot_type, side, lengthening)
+                                    }
                                     KickKind::Pass { .. } => {
                                         motion.player(*robot_type, side, stretch)
                                     }
@@ -786,14 +811,23 @@ mod tests {
     /// cycle on) or never does (the legs stay in the stand); and the
     /// longest a kick was under way, cycles; and the settle time, s.
     fn keyframe_kick_starts(applied: bool) -> (Vec<u32>, u32, f64) {
+        let (starts, longest, settle, _) = keyframe_kick_starts_fitted(applied, vec![]);
+        (starts, longest, settle)
+    }
+
+    /// [`keyframe_kick_starts`] with `long_step_fit`, and the step fit of
+    /// each start.
+    fn keyframe_kick_starts_fitted(applied: bool, fit: Vec<f64>) -> (Vec<u32>, u32, f64, Vec<f64>) {
         use crate::protocol::JointId;
         let mut p = type0_parameters();
+        p.long_step_fit = fit;
         p.long_kick_angle_deg = 0.0;
         p.long_keyframe = true;
         p.run_up_time = 0.0;
         let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(&p);
         let order = KickOrder::parse("long").expect("a valid order");
         let (mut starts, mut kicking_for, mut longest) = (Vec::new(), 0, 0);
+        let mut fits = Vec::new();
         for i in 0..300 {
             see_the_still_ball(&mut world, ball, i);
             if applied && kicking_for > 0 {
@@ -803,6 +837,7 @@ mod tests {
             if behaviour.kicking() {
                 if kicking_for == 0 {
                     starts.push(i);
+                    fits.push(behaviour.last_step_fit);
                 }
                 kicking_for += 1;
                 longest = longest.max(kicking_for);
@@ -810,7 +845,21 @@ mod tests {
                 kicking_for = 0;
             }
         }
-        (starts, longest, p.settle_time)
+        (starts, longest, p.settle_time, fits)
+    }
+
+    /// The long kick's step fit applies to a kick's first start, not to a
+    /// start over after a late start.
+    #[test]
+    fn a_kick_started_over_plays_without_the_step_fit() {
+        // the ball always farther than -0.05 m: the fit at its bound
+        let (starts, _, _, fits) = keyframe_kick_starts_fitted(false, vec![-0.05, 1.0, 0.004]);
+        assert!(starts.len() >= 2, "started {starts:?}");
+        assert!((fits[0] - 0.004).abs() < 1e-12, "{fits:?}");
+        assert!(fits[1..].iter().all(|f| *f == 0.0), "{fits:?}");
+        let (_, _, _, fits) = keyframe_kick_starts_fitted(true, vec![-0.05, 1.0, 0.004]);
+        assert_eq!(fits.len(), 1);
+        assert!((fits[0] - 0.004).abs() < 1e-12, "{fits:?}");
     }
 
     /// A keyframe kick whose legs have not moved by its third cycle stops

@@ -117,7 +117,23 @@ impl LongKickMotion {
     /// A player for one long kick with the foot of `side`: the type's own
     /// motion if it has one, else the shared one at full power.
     pub fn long_player(&self, robot_type: RobotType, side: Side) -> KeyframePlayer {
+        self.long_player_fitted(robot_type, side, 0.0)
+    }
+
+    /// [`LongKickMotion::long_player`] with the step `lengthening` m longer
+    /// ([`super::step_fit`]; the type's own motion only, the shared one has
+    /// no step).
+    pub fn long_player_fitted(
+        &self,
+        robot_type: RobotType,
+        side: Side,
+        lengthening: f64,
+    ) -> KeyframePlayer {
         match self.own_motion(robot_type) {
+            Some(m) if lengthening != 0.0 => {
+                let fitted = super::step_fit::with_step_lengthened(m, robot_type, lengthening);
+                KeyframePlayer::start(&fitted, robot_type, side == Side::Right)
+            }
             Some(m) => KeyframePlayer::start(m, robot_type, side == Side::Right),
             None => self.player(robot_type, side, 1.0),
         }

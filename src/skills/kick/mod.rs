@@ -19,6 +19,7 @@ pub mod parameters;
 pub mod path;
 pub mod run_up;
 pub mod skill;
+pub mod step_fit;
 
 pub use behaviour::{KickBehaviour, KickOrder};
 pub use long_kick::LongKickMotion;

@@ -136,6 +136,13 @@ pub struct KickParameters {
     /// the long kick's window.
     #[serde(default)]
     pub pass_place_window: Vec<f64>,
+    /// The long kick's step fitted to the ball's settled place
+    /// ([`super::step_fit`]): `[along_m, gain, max_m]`, the support foot's
+    /// plant lengthened by `gain` x (the ball's place along the kick beyond
+    /// `along_m`, the window's offset at which the motion plays as
+    /// written), at most `max_m` either way. Empty (or absent): as written.
+    #[serde(default)]
+    pub long_step_fit: Vec<f64>,
     pub place_turn_back: f64,
     pub place_max_back: f64,
     /// A straight kick keeps the foot it approached with until the ball
@@ -246,6 +253,14 @@ impl KickParameters {
                 retries: retries as u32,
             },
             _ => self.place_window(),
+        }
+    }
+
+    /// The long kick's step fit, when the type has one.
+    pub fn step_fit(&self) -> Option<super::step_fit::StepFit> {
+        match self.long_step_fit[..] {
+            [along, gain, max] => Some(super::step_fit::StepFit { along, gain, max }),
+            _ => None,
         }
     }
 
@@ -437,6 +452,22 @@ impl KickParameters {
                     .to_owned(),
             );
         }
+        let fit_ok = match self.long_step_fit[..] {
+            [] => true,
+            [along, gain, max] => {
+                along.is_finite()
+                    && (-0.05..=0.05).contains(&along)
+                    && (-2.0..=2.0).contains(&gain)
+                    && (0.0..=0.03).contains(&max)
+            }
+            _ => false,
+        };
+        if !fit_ok {
+            return Err(
+                "long_step_fit: [] or [along_m in [-0.05, 0.05], gain in [-2, 2], max_m in [0, 0.03]]"
+                    .to_owned(),
+            );
+        }
         let rest = [
             self.long_dist_to_ball,
             self.long_rel_desired_pos_y,
@@ -583,8 +614,39 @@ mod tests {
             "pass_place_window = [0.5, 0.03, 0.02, 1.0]",
             "pass_place_window = [0.0, 0.03, 0.02, 21.0]",
         ] {
-            let e = KickParameterSet::parse(Path::new("k.toml"), &with_type0(bad)).unwrap_err();
-            assert!(e.to_string().contains("pass_place_window"), "{bad}: {e}");
+            assert_rejected(bad, "pass_place_window");
+        }
+    }
+
+    /// `line` in the `[type.0]` block stops the load with an error that
+    /// names `field`.
+    fn assert_rejected(line: &str, field: &str) {
+        let e = KickParameterSet::parse(Path::new("k.toml"), &with_type0(line)).unwrap_err();
+        assert!(e.to_string().contains(field), "{line}: {e}");
+    }
+
+    /// The long kick's step fit is optional, read as a triple and checked.
+    #[test]
+    fn long_step_fit_is_optional_and_checked() {
+        let builtin = KickParameterSet::builtin();
+        assert_eq!(builtin.for_type(RobotType::ALL[0]).step_fit(), None);
+        let text = with_type0("long_step_fit = [-0.005, 1.0, 0.01]");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        assert_eq!(
+            set.for_type(RobotType::ALL[0]).step_fit(),
+            Some(super::super::step_fit::StepFit {
+                along: -0.005,
+                gain: 1.0,
+                max: 0.01
+            })
+        );
+        for bad in [
+            "long_step_fit = [0.0, 1.0]",
+            "long_step_fit = [0.1, 1.0, 0.01]",
+            "long_step_fit = [0.0, -2.5, 0.01]",
+            "long_step_fit = [0.0, 1.0, 0.05]",
+        ] {
+            assert_rejected(bad, "long_step_fit");
         }
     }
 
