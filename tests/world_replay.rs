@@ -243,13 +243,15 @@ fn replay_prints_the_schema_on_every_line() {
 }
 
 /// The vision's calibration offset (`world::vision_offset`), estimated from
-/// the own limbs, against the truth: the localized camera takes the offset
-/// in (every landmark carries it), so over a match's moving views the mean
-/// of true minus localized camera position is the offset, x and y (the
-/// kinematic height holds z). The match recordings, where the robot walks
-/// and turns; a standing scan keeps its own few-mm localization bias.
+/// the own limbs, against the truth: the landmarks all carry the offset, so
+/// the pose that fits them is shifted by minus it, and the world reports
+/// its camera and torso with the offset's ground part added back. Over a
+/// match's moving views the mean of true minus reported camera position is
+/// then near 0, x and y, though the offset is 3-6 mm long in every match
+/// recording (the kinematic height holds z). A standing scan keeps its own
+/// few-mm localization bias, so only the match recordings.
 #[test]
-fn the_vision_offset_matches_the_localization_bias_in_a_match() {
+fn the_reported_pose_has_the_vision_offset_taken_out_in_a_match() {
     let mut dirs = vec![common::fixtures().join("ut_2_t0")];
     if let Some(root) = common::shared_recordings() {
         for d in recording_dirs(&root) {
@@ -286,15 +288,23 @@ fn the_vision_offset_matches_the_localization_bias_in_a_match() {
             "{}: {last}",
             dir.display()
         );
-        let miss = (offset[0] - bias[0]).hypot(offset[1] - bias[1]);
         println!(
-            "{}: localization bias {:.2} {:.2} mm, vision offset {:.2} {:.2} mm",
+            "{}: reported camera's mean bias {:.2} {:.2} mm, vision offset {:.2} {:.2} mm",
             dir.display(),
             1000.0 * bias[0],
             1000.0 * bias[1],
             1000.0 * offset[0],
             1000.0 * offset[1]
         );
-        assert!(miss < 0.0015, "{}: {miss} m off", dir.display());
+        assert!(
+            offset[0].hypot(offset[1]) > 0.0025,
+            "{}: {offset:?}",
+            dir.display()
+        );
+        assert!(
+            bias[0].hypot(bias[1]) < 0.0015,
+            "{}: bias {bias:?}",
+            dir.display()
+        );
     }
 }

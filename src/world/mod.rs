@@ -333,7 +333,17 @@ impl World {
 
     /// The camera's position in the team frame, when known.
     pub fn camera_position(&self) -> Option<Vector3<f64>> {
-        self.localizer.valid.then_some(self.localizer.camera.pos)
+        self.localizer
+            .valid
+            .then(|| self.localizer.camera.pos + self.ground_offset())
+    }
+
+    /// What the localized pose is off by on the ground: the landmarks all
+    /// carry the vision's calibration offset, so the pose that fits them is
+    /// shifted by minus it (the kinematic height holds z).
+    fn ground_offset(&self) -> Vector3<f64> {
+        let e = self.vision_offset.offset();
+        Vector3::new(e.x, e.y, 0.0)
     }
 
     /// Heading of the camera's forward axis in the team frame, radians.
@@ -345,7 +355,9 @@ impl World {
 
     /// Torso centre in the team frame, when known.
     pub fn torso_position(&self) -> Option<Vector3<f64>> {
-        self.localizer.valid.then_some(self.localizer.torso_pos)
+        self.localizer
+            .valid
+            .then(|| self.localizer.torso_pos + self.ground_offset())
     }
 
     /// Heading of the torso's forward axis in the team frame, radians.
