@@ -5,7 +5,9 @@
 //! One concept a file: [`robot_model`] (the five bodies as data),
 //! [`kinematics`] (full-body forward kinematics), [`body`] (joints, IMU
 //! orientation filter, feet, fallen state), [`localization`] (camera and
-//! torso pose in the team frame), [`ball`], [`players`], [`game`] (play
+//! torso pose in the team frame), [`vision_offset`] (the server's fixed
+//! error on every seen point, from the own limbs), [`ball`] and
+//! [`ball_sighting`] (a ground ball's distance), [`players`], [`game`] (play
 //! modes in our terms, side, score, heard messages) and [`field`]
 //! (geometry). [`World::update`] runs them in that order once a message.
 //!

@@ -4,7 +4,9 @@
 //! `RestrictedVisionPerceptor::SetNoiseParams` draws `mError`, each axis
 //! uniform in ±0.005 m, once per agent, and `DynamicAxisPercept` adds it to
 //! every object's position relative to the camera in the world frame
-//! before turning it into the camera's angles (protocol.md §5). Far
+//! before turning it into the camera's angles (the server's
+//! `plugin/soccer/restrictedvisionperceptor/restrictedvisionperceptor.cpp`,
+//! with `addNoise true` in `rsg/agent/nao/naoneckhead.rsg`). Far
 //! landmarks hardly notice 5 mm; a kick does: the ball's place along the
 //! kicking foot decides the long kick's loft, and the offset alone spreads
 //! it with a standard deviation of 2.9 mm (5 mm / √3) from one connection
@@ -12,7 +14,7 @@
 //! session 18: the true ball-to-toe distance, sd 2.9 mm).
 //!
 //! The agent also sees its own lower arms and feet (the server's "exclude
-//! node of self" is commented out), with the same offset. Forward
+//! node of self" is commented out; protocol.md §5), with the same offset. Forward
 //! kinematics says where they really are, so each sighting measures the
 //! offset. Only the two angles are used: the distance comes rounded to
 //! 0.01 m, coarse next to 0.19 m to an arm, while the angles come to
