@@ -747,6 +747,16 @@ mod tests {
             .clone()
     }
 
+    /// Type 0's parameters for a straight keyframe long kick from the
+    /// stand (no run-up).
+    fn straight_keyframe_parameters() -> KickParameters {
+        let mut p = type0_parameters();
+        p.long_kick_angle_deg = 0.0;
+        p.long_keyframe = true;
+        p.run_up_time = 0.0;
+        p
+    }
+
     /// When, from the first cycle with the ball lying still at the long
     /// kick's place (t = 10 s), the walk first left its stand and the
     /// keyframe kick began: type 0, the built-in data, `p` (straight kick).
@@ -819,11 +829,8 @@ mod tests {
     /// each start.
     fn keyframe_kick_starts_fitted(applied: bool, fit: Vec<f64>) -> (Vec<u32>, u32, f64, Vec<f64>) {
         use crate::protocol::JointId;
-        let mut p = type0_parameters();
+        let mut p = straight_keyframe_parameters();
         p.long_step_fit = fit;
-        p.long_kick_angle_deg = 0.0;
-        p.long_keyframe = true;
-        p.run_up_time = 0.0;
         let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(&p);
         let order = KickOrder::parse("long").expect("a valid order");
         let (mut starts, mut kicking_for, mut longest) = (Vec::new(), 0, 0);
@@ -887,10 +894,7 @@ mod tests {
     /// never stepping.
     #[test]
     fn a_long_kick_with_a_run_up_walks_first_and_kicks_after_it() {
-        let mut p = type0_parameters();
-        p.long_kick_angle_deg = 0.0;
-        p.long_keyframe = true;
-        p.run_up_time = 0.0;
+        let mut p = straight_keyframe_parameters();
         let (walked, kicked) = first_walk_and_kick(&p);
         let standing = kicked.expect("no kick without a run-up");
         assert_eq!(walked, None, "walked before a kick without a run-up");
@@ -936,10 +940,7 @@ mod tests {
     /// the pass places again too.
     #[test]
     fn a_pass_keeps_its_own_place_window() {
-        let mut p = type0_parameters();
-        p.long_kick_angle_deg = 0.0;
-        p.long_keyframe = true;
-        p.run_up_time = 0.0;
+        let mut p = straight_keyframe_parameters();
         p.keyframe_pass_place.clear();
         p.place_dx = 0.0;
         p.place_x_error = 0.005;
