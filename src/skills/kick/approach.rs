@@ -153,7 +153,9 @@ pub fn kicking_side(direction: f64, ball: Vector2<f64>) -> Side {
 /// more than `side_hysteresis` on the other side. Live, a ball near the
 /// centre line (the keyframe kick's wanted place was about there) flipped
 /// the foot cycle by cycle: the robot walked from one foot's pose to the
-/// other's and never stood to kick.
+/// other's and never stood to kick. A type with a `preferred_foot` kicks
+/// straight with it while the ball lies at most `preferred_foot_band`
+/// over on the other side (that plus `side_hysteresis` once it has it).
 pub fn approach_side(
     p: &KickParameters,
     ball: Vector2<f64>,
@@ -161,6 +163,16 @@ pub fn approach_side(
     hint: Option<Side>,
 ) -> Side {
     let kick_dir = foot_path_direction(p, direction);
+    if let (true, Some(preferred)) = (kick_dir.abs() <= 0.15, p.preferred_foot.side()) {
+        let reach = if hint == Some(preferred) {
+            p.preferred_foot_band + p.side_hysteresis
+        } else {
+            p.preferred_foot_band
+        };
+        if ball.y * preferred.sign() > -reach {
+            return preferred;
+        }
+    }
     match hint {
         Some(h) if kick_dir.abs() <= 0.15 && ball.y * h.sign() > -p.side_hysteresis => h,
         _ => kicking_side(kick_dir, ball),
@@ -658,6 +670,38 @@ mod tests {
         ] {
             assert_eq!(approach_side(&p, near(y), 0.0, hint), side, "{y} {hint:?}");
         }
+    }
+
+    /// A type with a preferred foot kicks straight with it while the ball
+    /// lies within the band on the other side (plus the hysteresis once it
+    /// has that foot), with the other foot beyond; angled kicks keep the
+    /// outside foot.
+    #[test]
+    fn a_preferred_foot_kicks_straight_within_its_band() {
+        let (mut p, _, _) = setup();
+        p.preferred_foot = super::super::parameters::PreferredFoot::Left;
+        p.preferred_foot_band = 0.06;
+        p.side_hysteresis = 0.05;
+        let near = |y| Vector2::new(0.2, y);
+        let (l, r) = (Some(Side::Left), Some(Side::Right));
+        for (y, hint, side) in [
+            (-0.03, None, Side::Left),
+            (-0.03, r, Side::Left),
+            (-0.07, None, Side::Right),
+            (-0.07, r, Side::Right),
+            (-0.10, l, Side::Left),
+            (-0.12, l, Side::Right),
+            (0.08, r, Side::Left),
+        ] {
+            assert_eq!(approach_side(&p, near(y), 0.0, hint), side, "{y} {hint:?}");
+        }
+        // a foot path that serves 45 deg to the right: the right (outside)
+        // foot, whatever the ball
+        p.max_kick_angle_deg = 60.0;
+        assert_eq!(approach_side(&p, near(0.0), -0.8, l), Side::Right);
+        p.max_kick_angle_deg = 0.0;
+        p.preferred_foot = super::super::parameters::PreferredFoot::Either;
+        assert_eq!(approach_side(&p, near(-0.03), 0.0, None), Side::Right);
     }
 
     /// A ball just outside the box is a walk, inside the widened (hold)

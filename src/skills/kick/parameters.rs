@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::data_file::{parse_per_type, ConfigError};
 use crate::protocol::RobotType;
+use crate::skills::leg_geometry::Side;
 
 /// The kick parameters of one robot type. Degrees where a name says
 /// `_deg`, metres and seconds elsewhere.
@@ -148,6 +149,13 @@ pub struct KickParameters {
     /// A straight kick keeps the foot it approached with until the ball
     /// lies this far on the other side of the torso's centre line, m.
     pub side_hysteresis: f64,
+    /// The foot a straight kick takes while the ball lies on its side or at
+    /// most `preferred_foot_band` (m) over on the other ([`PreferredFoot`]):
+    /// a type whose mirrored kick is the weaker one (type 4's long kick
+    /// mis-hit 4 of 7 times with the right foot, 0 of 29 with the left:
+    /// docs/BENCHMARKS.md, issue 7, session 22).
+    pub preferred_foot: PreferredFoot,
+    pub preferred_foot_band: f64,
     /// Once in the kick pose, the ball may leave the box by this much (m)
     /// and the heading the angle errors by this much (deg) before the
     /// approach walks again.
@@ -177,6 +185,28 @@ pub struct KickParameters {
     pub run_up_speed: f64,
     /// Whose swing start (after `run_up_time`) starts the kick.
     pub run_up_swing: RunUpSwing,
+}
+
+/// Which foot a straight kick takes when the ball allows either
+/// ([`KickParameters::preferred_foot`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PreferredFoot {
+    /// The ball's side (with the approach's hysteresis).
+    Either,
+    Left,
+    Right,
+}
+
+impl PreferredFoot {
+    /// The preferred side, if any.
+    pub fn side(self) -> Option<Side> {
+        match self {
+            PreferredFoot::Either => None,
+            PreferredFoot::Left => Some(Side::Left),
+            PreferredFoot::Right => Some(Side::Right),
+        }
+    }
 }
 
 /// The foot whose swing start, after the run-up's time, starts the kick
@@ -503,6 +533,7 @@ impl KickParameters {
         }
         for (name, v, hi) in [
             ("side_hysteresis", self.side_hysteresis, 0.2),
+            ("preferred_foot_band", self.preferred_foot_band, 0.2),
             ("place_x_error", self.place_x_error, 0.1),
             ("approach_forward_bias", self.approach_forward_bias, 0.2),
             ("place_y_error", self.place_y_error, 0.1),
@@ -623,6 +654,28 @@ mod tests {
     fn assert_rejected(line: &str, field: &str) {
         let e = KickParameterSet::parse(Path::new("k.toml"), &with_type0(line)).unwrap_err();
         assert!(e.to_string().contains(field), "{line}: {e}");
+    }
+
+    /// The preferred foot reads as a name, its band is checked, and the
+    /// built-in file gives it to type 4 only (its right-foot long kick
+    /// mis-hits).
+    #[test]
+    fn preferred_foot_is_a_name_and_its_band_is_checked() {
+        let text = with_type0("preferred_foot = \"right\"");
+        let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
+        let p = set.for_type(RobotType::ALL[0]);
+        assert_eq!(p.preferred_foot.side(), Some(Side::Right));
+        // serde names the bad value, the file's line names the field
+        assert_rejected("preferred_foot = \"both\"", "unknown variant `both`");
+        assert_rejected("preferred_foot = 1", "k.toml:");
+        assert_rejected("preferred_foot_band = 0.3", "preferred_foot_band");
+        assert_rejected("preferred_foot_band = -0.01", "preferred_foot_band");
+        let builtin = KickParameterSet::builtin();
+        let preferred: Vec<_> = RobotType::ALL
+            .iter()
+            .map(|t| builtin.for_type(*t).preferred_foot.side())
+            .collect();
+        assert_eq!(preferred, [None, None, None, None, Some(Side::Left)]);
     }
 
     /// The long kick's step fit is optional, read as a triple and checked.
