@@ -996,6 +996,8 @@ mod tests {
     #[test]
     fn long_tolerances_use_the_keyframe_kicks_place_and_width() {
         let mut p = type0_parameters();
+        // the place window is the test above's
+        p.pass_place_window.clear();
         p.long_dist_to_ball = 0.11;
         p.long_max_y_error = 0.012;
         p.dist_to_ball = 0.06;

@@ -623,8 +623,10 @@ mod tests {
     #[test]
     fn pass_place_window_is_optional_and_checked() {
         let builtin = KickParameterSet::builtin();
+        // type 2 has no pass window of its own (type 0 has one)
+        let t2 = builtin.for_type(RobotType::ALL[2]);
+        assert_eq!(t2.pass_place(), t2.place_window());
         let t0 = builtin.for_type(RobotType::ALL[0]);
-        assert_eq!(t0.pass_place(), t0.place_window());
         let text = with_type0("pass_place_window = [-0.02, 0.03, 0.02, 1.0]");
         let set = KickParameterSet::parse(Path::new("k.toml"), &text).unwrap();
         let p = set.for_type(RobotType::ALL[0]);
