@@ -419,6 +419,10 @@ impl KickBehaviour {
                         let settle = match order.kind {
                             KickKind::Long => p.settle_time,
                             KickKind::Pass { .. } => p.pass_settle(),
+                        } + if self.restarted {
+                            p.restart_settle_time
+                        } else {
+                            0.0
                         };
                         let settled = self.standing_since.is_some_and(|s| now - s >= settle);
                         let placed = self.misplaced >= retries
@@ -819,18 +823,25 @@ mod tests {
     /// keyframe long kick began, in the long kick's pose, when the server
     /// applies the kick's commands (the legs move from the kick's second
     /// cycle on) or never does (the legs stay in the stand); and the
-    /// longest a kick was under way, cycles; and the settle time, s.
-    fn keyframe_kick_starts(applied: bool) -> (Vec<u32>, u32, f64) {
-        let (starts, longest, settle, _) = keyframe_kick_starts_fitted(applied, vec![]);
+    /// longest a kick was under way, cycles; and the settle time, s; with
+    /// `restart_settle_time` = `restart_settle`.
+    fn keyframe_kick_starts(applied: bool, restart_settle: f64) -> (Vec<u32>, u32, f64) {
+        let (starts, longest, settle, _) =
+            keyframe_kick_starts_fitted(applied, vec![], restart_settle);
         (starts, longest, settle)
     }
 
     /// [`keyframe_kick_starts`] with `long_step_fit`, and the step fit of
     /// each start.
-    fn keyframe_kick_starts_fitted(applied: bool, fit: Vec<f64>) -> (Vec<u32>, u32, f64, Vec<f64>) {
+    fn keyframe_kick_starts_fitted(
+        applied: bool,
+        fit: Vec<f64>,
+        restart_settle: f64,
+    ) -> (Vec<u32>, u32, f64, Vec<f64>) {
         use crate::protocol::JointId;
         let mut p = straight_keyframe_parameters();
         p.long_step_fit = fit;
+        p.restart_settle_time = restart_settle;
         let (mut behaviour, mut walk, mut world, ball) = in_the_long_kick_pose(&p);
         let order = KickOrder::parse("long").expect("a valid order");
         let (mut starts, mut kicking_for, mut longest) = (Vec::new(), 0, 0);
@@ -860,29 +871,32 @@ mod tests {
     #[test]
     fn a_kick_started_over_plays_without_the_step_fit() {
         // the ball always farther than -0.05 m: the fit at its bound
-        let (starts, _, _, fits) = keyframe_kick_starts_fitted(false, vec![-0.05, 1.0, 0.004]);
+        let (starts, _, _, fits) = keyframe_kick_starts_fitted(false, vec![-0.05, 1.0, 0.004], 0.0);
         assert!(starts.len() >= 2, "started {starts:?}");
         assert!((fits[0] - 0.004).abs() < 1e-12, "{fits:?}");
         assert!(fits[1..].iter().all(|f| *f == 0.0), "{fits:?}");
-        let (_, _, _, fits) = keyframe_kick_starts_fitted(true, vec![-0.05, 1.0, 0.004]);
+        let (_, _, _, fits) = keyframe_kick_starts_fitted(true, vec![-0.05, 1.0, 0.004], 0.0);
         assert_eq!(fits.len(), 1);
         assert!((fits[0] - 0.004).abs() < 1e-12, "{fits:?}");
     }
 
     /// A keyframe kick whose legs have not moved by its third cycle stops
-    /// in the stand, settles anew and starts over; one whose legs move
-    /// plays on.
+    /// in the stand, settles anew (`restart_settle_time` longer) and starts
+    /// over; one whose legs move plays on.
     #[test]
     fn a_keyframe_kick_that_started_late_settles_and_starts_over() {
-        let (starts, longest, settle) = keyframe_kick_starts(false);
-        assert!(starts.len() >= 2, "started {starts:?}");
-        assert!(longest < 5, "a late kick played {longest} cycles");
-        let gap = f64::from(starts[1] - starts[0]) * 0.02;
-        assert!(
-            gap >= settle && gap <= settle + 0.2,
-            "started again {gap} s later (settle {settle} s)"
-        );
-        let (starts, longest, _) = keyframe_kick_starts(true);
+        for extra in [0.0, 1.0] {
+            let (starts, longest, settle) = keyframe_kick_starts(false, extra);
+            assert!(starts.len() >= 2, "started {starts:?}");
+            assert!(longest < 5, "a late kick played {longest} cycles");
+            let gap = f64::from(starts[1] - starts[0]) * 0.02;
+            let wait = settle + extra;
+            assert!(
+                gap >= wait && gap <= wait + 0.2,
+                "started again {gap} s later (settle {settle} s, then {extra} s more)"
+            );
+        }
+        let (starts, longest, _) = keyframe_kick_starts(true, 1.0);
         assert_eq!(starts.len(), 1, "a kick under way started over: {starts:?}");
         assert!(longest > 50, "the kick played only {longest} cycles");
     }

@@ -172,6 +172,11 @@ pub struct KickParameters {
     /// `settle_time`.
     #[serde(default)]
     pub pass_settle_time: Vec<f64>,
+    /// A kick started over (its first commands applied late: the kick
+    /// stopped in the stand) stands this much longer before it starts
+    /// again, s. Live (type 0's 5 m pass, session 22): 11 of 25 restarts
+    /// fell after the plain stand, 0 of 12 after 1 s more.
+    pub restart_settle_time: f64,
     /// After a kick, this long before the behaviour may kick again, s (the
     /// ball must have come to rest or been placed anew).
     pub rearm_after: f64,
@@ -548,6 +553,7 @@ impl KickParameters {
             ("hold_margin", self.hold_margin, 0.1),
             ("hold_angle_deg", self.hold_angle_deg, 20.0),
             ("settle_time", self.settle_time, 3.0),
+            ("restart_settle_time", self.restart_settle_time, 3.0),
             ("rearm_after", self.rearm_after, 30.0),
             ("ball_max_age", self.ball_max_age, 5.0),
             ("run_up_time", self.run_up_time, 3.0),
@@ -678,6 +684,21 @@ mod tests {
             .map(|t| builtin.for_type(*t).preferred_foot.side())
             .collect();
         assert_eq!(preferred, [None, None, None, None, Some(Side::Left)]);
+    }
+
+    /// The stand after a kick started over is checked.
+    #[test]
+    fn restart_settle_time_is_checked() {
+        assert_rejected("restart_settle_time = 3.5", "restart_settle_time");
+        assert_rejected("restart_settle_time = -0.1", "restart_settle_time");
+        let set = KickParameterSet::parse(
+            Path::new("k.toml"),
+            &with_type0("restart_settle_time = 0.5"),
+        );
+        assert_eq!(
+            set.unwrap().for_type(RobotType::ALL[0]).restart_settle_time,
+            0.5
+        );
     }
 
     /// The long kick's step fit is optional, read as a triple and checked.
