@@ -163,7 +163,8 @@ pub fn approach_side(
     hint: Option<Side>,
 ) -> Side {
     let kick_dir = foot_path_direction(p, direction);
-    if let (true, Some(preferred)) = (kick_dir.abs() <= 0.15, p.preferred_foot.side()) {
+    let straight = kick_dir.abs() <= 0.15;
+    if let Some(preferred) = p.preferred_foot.side().filter(|_| straight) {
         let reach = if hint == Some(preferred) {
             p.preferred_foot_band + p.side_hysteresis
         } else {
@@ -174,7 +175,7 @@ pub fn approach_side(
         }
     }
     match hint {
-        Some(h) if kick_dir.abs() <= 0.15 && ball.y * h.sign() > -p.side_hysteresis => h,
+        Some(h) if straight && ball.y * h.sign() > -p.side_hysteresis => h,
         _ => kicking_side(kick_dir, ball),
     }
 }
@@ -679,7 +680,8 @@ mod tests {
     #[test]
     fn a_preferred_foot_kicks_straight_within_its_band() {
         let (mut p, _, _) = setup();
-        p.preferred_foot = super::super::parameters::PreferredFoot::Left;
+        use super::super::parameters::PreferredFoot;
+        p.preferred_foot = PreferredFoot::Left;
         p.preferred_foot_band = 0.06;
         p.side_hysteresis = 0.05;
         let near = |y| Vector2::new(0.2, y);
@@ -700,7 +702,7 @@ mod tests {
         p.max_kick_angle_deg = 60.0;
         assert_eq!(approach_side(&p, near(0.0), -0.8, l), Side::Right);
         p.max_kick_angle_deg = 0.0;
-        p.preferred_foot = super::super::parameters::PreferredFoot::Either;
+        p.preferred_foot = PreferredFoot::Either;
         assert_eq!(approach_side(&p, near(-0.03), 0.0, None), Side::Right);
     }
 
