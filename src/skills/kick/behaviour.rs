@@ -128,9 +128,10 @@ pub struct KickBehaviour {
     /// box suffices again (no endless re-placing).
     misplaced: u32,
     /// The keyframe kick under way started late and stood again
-    /// ([`late_start`]): the next start plays the motion as written, without
-    /// the step fit (live, type 1: 2 of 5 fitted kicks after a late start
-    /// fell, none of 4 unfitted ones; docs/BENCHMARKS.md, issue 7, session 21).
+    /// ([`late_start`]): the next start waits `restart_settle_time` more and
+    /// plays the motion as written, without the step fit (live, type 1: 2 of
+    /// 5 fitted kicks after a late start fell, none of 4 unfitted ones;
+    /// docs/BENCHMARKS.md, issue 7, sessions 21 and 22).
     restarted: bool,
     /// The step fit of the last long kick started, m ([`super::step_fit`]).
     last_step_fit: f64,
